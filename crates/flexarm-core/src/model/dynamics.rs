@@ -1,0 +1,224 @@
+//! Forward dynamics, energies and the state Jacobian of the arm.
+//!
+//! [`Dynamics`] is immutable model data; all scratch lives in a [`Workspace`]
+//! created once per simulation, so evaluating the right-hand side never
+//! allocates.
+
+use std::fmt;
+
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
+use num_dual::Dual64;
+
+use super::inertia::{ElasticData, MassData};
+use super::kinematics::Geometry;
+use super::mass_bias::{evaluate, Terms};
+use super::scalar::Real;
+
+/// The equations of motion `M(q) qddot + h(q, qdot) = Q` of one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dynamics {
+    /// Kinematic geometry.
+    pub geometry: Geometry,
+    /// Inertial modal data.
+    pub mass: MassData,
+    /// Stiffness and damping data.
+    pub elastic: ElasticData,
+    /// Gravitational acceleration g (m/s^2), acting along -Z.
+    pub gravity: f64,
+}
+
+/// Scratch space for [`Dynamics`] evaluations (allocated once).
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    /// Terms at the last evaluation (f64).
+    pub terms: Terms<f64>,
+    dual: Terms<Dual64>,
+    q_dual: Vec<Dual64>,
+    qd_dual: Vec<Dual64>,
+    chol: Option<Cholesky<f64, Dyn>>,
+    spare: DMatrix<f64>,
+    rhs: DVector<f64>,
+}
+
+/// A failure of the equations of motion.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DynamicsError {
+    /// The mass matrix is not positive definite (or not finite) at this configuration.
+    SingularMass,
+    /// A state component is NaN or infinite.
+    NonFinite,
+}
+
+impl fmt::Display for DynamicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::SingularMass => f.write_str("mass matrix is singular or not positive definite"),
+            Self::NonFinite => f.write_str("state is not finite"),
+        }
+    }
+}
+
+impl std::error::Error for DynamicsError {}
+
+/// Total energy split into its parts (J).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Energy {
+    /// Kinetic energy T.
+    pub kinetic: f64,
+    /// Gravitational potential energy (zero at Z = 0).
+    pub gravity: f64,
+    /// Elastic strain energy.
+    pub elastic: f64,
+}
+
+impl Energy {
+    /// T + V (J).
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.gravity + self.elastic
+    }
+}
+
+impl Dynamics {
+    /// Number of generalized coordinates.
+    pub fn dof(&self) -> usize {
+        self.geometry.layout.dof()
+    }
+
+    /// A workspace sized for this model.
+    pub fn workspace(&self) -> Workspace {
+        let n = self.dof();
+        Workspace {
+            terms: Terms::new(n),
+            dual: Terms::new(n),
+            q_dual: vec![Dual64::from(0.0); n],
+            qd_dual: vec![Dual64::from(0.0); n],
+            chol: None,
+            spare: DMatrix::zeros(n, n),
+            rhs: DVector::zeros(n),
+        }
+    }
+
+    /// Evaluates M and every part of h at (q, qdot) into a [`Terms`] of any scalar type.
+    pub fn terms<S: Real>(&self, q: &[S], qd: &[S], out: &mut Terms<S>) {
+        evaluate(&self.geometry, &self.mass, &self.elastic, self.gravity, q, qd, out);
+    }
+
+    /// Forward dynamics: `qddot = M^-1 (Q - h)`, Q = [tau1, tau2, 0, ..] (N m).
+    pub fn forward(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: [f64; 2],
+        ws: &mut Workspace,
+        qdd: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        if q.iter().chain(qd).any(|x| !x.is_finite()) {
+            return Err(DynamicsError::NonFinite);
+        }
+        self.terms(q, qd, &mut ws.terms);
+        ws.terms.bias_into(&mut ws.rhs);
+        ws.rhs.neg_mut();
+        ws.rhs[0] += tau[0];
+        ws.rhs[1] += tau[1];
+        self.factorize(ws)?;
+        let n = self.dof();
+        solve(ws);
+        qdd[..n].copy_from_slice(ws.rhs.as_slice());
+        Ok(())
+    }
+
+    /// Cholesky factorization of the mass matrix in `ws.terms`, reusing the
+    /// previous factor's storage (no allocation).
+    fn factorize(&self, ws: &mut Workspace) -> Result<(), DynamicsError> {
+        let mut m = match ws.chol.take() {
+            Some(ch) => ch.unpack_dirty(),
+            None => std::mem::replace(&mut ws.spare, DMatrix::zeros(0, 0)),
+        };
+        m.copy_from(&ws.terms.mass);
+        ws.chol = Cholesky::new(m);
+        if ws.chol.is_none() {
+            ws.spare = DMatrix::zeros(self.dof(), self.dof());
+            return Err(DynamicsError::SingularMass);
+        }
+        Ok(())
+    }
+
+    /// Energy at (q, qdot), split into kinetic, gravity and elastic parts (J).
+    pub fn energy(&self, q: &[f64], qd: &[f64], ws: &mut Workspace) -> Energy {
+        self.terms(q, qd, &mut ws.terms);
+        let n = self.dof();
+        let v = DVector::from_column_slice(&qd[..n]);
+        let kinetic = 0.5 * v.dot(&(&ws.terms.mass * &v));
+        let qv = DVector::from_column_slice(&q[..n]);
+        let elastic = 0.5 * qv.dot(&ws.terms.elastic);
+        Energy {
+            kinetic,
+            gravity: self.gravity_potential(q),
+            elastic,
+        }
+    }
+
+    /// Gravitational potential `g * sum(mass * height)` (J), heights Z from the joint-1 axis.
+    pub fn gravity_potential<S: Real>(&self, q: &[S]) -> S {
+        let p = self.geometry.pose(q);
+        let md = &self.mass;
+        let mut v = S::zero();
+        for l in 0..2 {
+            for a in 0..2 + self.geometry.layout.bending[l] {
+                v += p.objects[l][a].z * md.link_gram[l][0][a];
+            }
+        }
+        v += p.tips[0].z * md.housing_mass + p.payload.z * md.payload_mass;
+        v * self.gravity
+    }
+
+    /// Jacobian of the state equations `x' = [qdot, qddot(q, qdot)]` with respect to
+    /// x = [q, qdot] at fixed joint torques, by forward-mode AD; `jac` is 2n x 2n.
+    pub fn state_jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: [f64; 2],
+        ws: &mut Workspace,
+        jac: &mut DMatrix<f64>,
+    ) -> Result<(), DynamicsError> {
+        let n = self.dof();
+        let mut qdd = [0.0; super::inertia::MAX_DOF];
+        self.forward(q, qd, tau, ws, &mut qdd)?;
+        jac.fill(0.0);
+        for i in 0..n {
+            jac[(i, n + i)] = 1.0;
+        }
+        for dir in 0..2 * n {
+            for i in 0..n {
+                ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
+                ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
+            }
+            let (qs, qds) = (std::mem::take(&mut ws.q_dual), std::mem::take(&mut ws.qd_dual));
+            evaluate(&self.geometry, &self.mass, &self.elastic, self.gravity, &qs, &qds, &mut ws.dual);
+            ws.q_dual = qs;
+            ws.qd_dual = qds;
+            // d(qddot) = M^-1 (-dh - dM qddot)
+            for r in 0..n {
+                let t = &ws.dual;
+                let mut v = -(t.coriolis[r].eps + t.gravity[r].eps + t.elastic[r].eps + t.damping[r].eps);
+                for k in 0..n {
+                    v -= t.mass[(r, k)].eps * qdd[k];
+                }
+                ws.rhs[r] = v;
+            }
+            solve(ws);
+            for r in 0..n {
+                jac[(n + r, dir)] = ws.rhs[r];
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Solves `M x = ws.rhs` in place with the current factor.
+fn solve(ws: &mut Workspace) {
+    if let Some(ch) = &ws.chol {
+        ch.solve_mut(&mut ws.rhs);
+    }
+}

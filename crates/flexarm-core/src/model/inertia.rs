@@ -1,0 +1,57 @@
+//! The constant inertial and elastic data the equations of motion need.
+//!
+//! These are the modal integrals of contract section 4, computed once per
+//! model (see `build.rs`): for each link the Gram matrix of the basis
+//! `[1, y, phi_1, .., phi_K]` weighted by rhoA (translation), the Gram matrix of
+//! `[1, gamma_1, .., gamma_K]` weighted by rhoIp (torsion), and the stiffness
+//! matrices `EI int phi'' phi''` and `GJ int gamma' gamma'`.
+
+use nalgebra::Matrix3;
+
+use super::kinematics::MAX_OBJECTS;
+use super::spec::MAX_MODES;
+
+/// Largest number of generalized coordinates: two joints and four fields.
+pub const MAX_DOF: usize = 2 + 4 * MAX_MODES;
+
+/// Inertia of everything that moves, in modal form.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MassData {
+    /// Per link, `rhoA int b_a b_b dy` over `b = [1, y, phi_1..phi_K]` (kg m^(a+b) units).
+    pub link_gram: [[[f64; MAX_OBJECTS]; MAX_OBJECTS]; 2],
+    /// Per link, `rhoIp int c_a c_b dy` over `c = [1, gamma_1..gamma_K]` (kg m^2).
+    pub torsion_gram: [[[f64; MAX_MODES + 1]; MAX_MODES + 1]; 2],
+    /// Joint-2 housing mass m_h2 at link 1's tip (kg).
+    pub housing_mass: f64,
+    /// Joint-2 housing moment of inertia J_h2 about the joint-2 axis (kg m^2).
+    pub housing_inertia: f64,
+    /// Payload mass M (kg).
+    pub payload_mass: f64,
+    /// Payload inertia tensor about its CG in the end-effector frame (kg m^2).
+    pub payload_inertia: Matrix3<f64>,
+    /// Inertia acting on each joint rate alone: `N1^2 Jm1 + J_h1`, `N2^2 Jm2` (kg m^2).
+    pub joint_inertia: [f64; 2],
+}
+
+/// Elastic stiffness and structural damping of the elastic coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ElasticData {
+    /// Per link, `EI int phi_j'' phi_k'' dy` (N m^-1 per m^2 of modal coordinate, i.e. N/m).
+    pub bending: [[[f64; MAX_MODES]; MAX_MODES]; 2],
+    /// Per link, `GJ int gamma_j' gamma_k' dy` (N m/rad).
+    pub torsion: [[[f64; MAX_MODES]; MAX_MODES]; 2],
+    /// Rayleigh damping coefficient c_j of every coordinate (0 for the joints), SI per coordinate.
+    pub damping: [f64; MAX_DOF],
+}
+
+impl MassData {
+    /// Gram matrix of a uniform rigid link (no bending modes): `rhoA [[l, l^2/2], [l^2/2, l^3/3]]`.
+    pub fn rigid_link_gram(rho_a: f64, length: f64) -> [[f64; MAX_OBJECTS]; MAX_OBJECTS] {
+        let mut g = [[0.0; MAX_OBJECTS]; MAX_OBJECTS];
+        g[0][0] = rho_a * length;
+        g[0][1] = rho_a * length * length / 2.0;
+        g[1][0] = g[0][1];
+        g[1][1] = rho_a * length.powi(3) / 3.0;
+        g
+    }
+}

@@ -1,0 +1,117 @@
+//! Velocity Jacobians and bias accelerations of the pose, by forward-mode AD.
+//!
+//! Column j of every Jacobian is the derivative of the pose along q_j, taken
+//! with a first-order dual number seeded on q_j. Velocities and the bias
+//! accelerations (the accelerations at qddot = 0, "Jdot qdot") come from one
+//! second-order dual number seeded along qdot: for any configuration quantity
+//! X(q), `X(q + s qdot)` has first derivative `Xdot` and second derivative
+//! `sum_jk d2X/dq_j dq_k qdot_j qdot_k` in s.
+//!
+//! Frame rotations are reduced to body-frame angular quantities:
+//! `skew(Omega_j) = R^T dR/dq_j`, `Omega = sum_j Omega_j qdot_j`, and the bias
+//! angular acceleration `Omegadot_b = vee(R^T Rddot_b)` (the symmetric part
+//! `Rdot^T Rdot` drops out of vee).
+
+use nalgebra::{Matrix3, Vector3};
+use num_dual::{Dual, Dual2};
+
+use super::kinematics::{Geometry, Pose, MAX_OBJECTS};
+use super::scalar::{vee, Real};
+
+/// Derivatives of the pose along one direction: linear and body angular parts.
+#[derive(Clone, Copy, Debug)]
+pub struct PoseTangent<S: Real> {
+    /// Derivative of each link object (m per unit of the direction).
+    pub objects: [[Vector3<S>; MAX_OBJECTS]; 2],
+    /// Body-frame angular derivative of each frame (rad per unit of the direction).
+    pub omega: [Vector3<S>; 4],
+    /// Derivative of the payload CG position.
+    pub payload: Vector3<S>,
+}
+
+impl<S: Real> PoseTangent<S> {
+    /// All zeros.
+    pub fn zero() -> Self {
+        let z = Vector3::zeros();
+        Self {
+            objects: [[z; MAX_OBJECTS]; 2],
+            omega: [z; 4],
+            payload: z,
+        }
+    }
+}
+
+/// Pose, velocities and bias accelerations at (q, qdot).
+#[derive(Clone, Copy, Debug)]
+pub struct PoseRates<S: Real> {
+    /// The pose itself.
+    pub pose: Pose<S>,
+    /// Rates (m/s, rad/s in body frames).
+    pub velocity: PoseTangent<S>,
+    /// Accelerations at zero qddot (m/s^2, rad/s^2 in body frames).
+    pub bias: PoseTangent<S>,
+}
+
+fn body_rate<S: Real>(r: &Matrix3<S>, dr: &Matrix3<S>) -> Vector3<S> {
+    vee(&(r.transpose() * dr))
+}
+
+impl Geometry {
+    /// Column `j` of the pose Jacobian at q (`buf` is scratch of length dof).
+    pub fn pose_column<S: Real>(&self, q: &[S], j: usize, buf: &mut [Dual<S>]) -> PoseTangent<S> {
+        for (i, (b, qi)) in buf.iter_mut().zip(q).enumerate() {
+            let e = if i == j { S::one() } else { S::zero() };
+            *b = Dual::new(*qi, e);
+        }
+        let p = self.pose(&buf[..q.len()]);
+        let mut t = PoseTangent::zero();
+        for l in 0..2 {
+            for a in 0..2 + self.layout.bending[l] {
+                t.objects[l][a] = p.objects[l][a].map(|x| x.eps);
+            }
+        }
+        for (f, frame) in p.frames.iter().enumerate() {
+            t.omega[f] = body_rate(&frame.map(|x| x.re), &frame.map(|x| x.eps));
+        }
+        t.payload = p.payload.map(|x| x.eps);
+        t
+    }
+
+    /// Pose, rates and bias accelerations at (q, qdot) (`buf` is scratch of length dof).
+    pub fn pose_rates<S: Real>(&self, q: &[S], qd: &[S], buf: &mut [Dual2<S>]) -> PoseRates<S> {
+        for ((b, qi), vi) in buf.iter_mut().zip(q).zip(qd) {
+            *b = Dual2::new(*qi, *vi, S::zero());
+        }
+        let p = self.pose(&buf[..q.len()]);
+        let re = |v: &Vector3<Dual2<S>>| v.map(|x| x.re);
+        let mut pose = Pose {
+            frames: [Matrix3::zeros(); 4],
+            objects: [[Vector3::zeros(); MAX_OBJECTS]; 2],
+            tips: [re(&p.tips[0]), re(&p.tips[1])],
+            payload: re(&p.payload),
+        };
+        let mut vel = PoseTangent::zero();
+        let mut bias = PoseTangent::zero();
+        for l in 0..2 {
+            for a in 0..2 + self.layout.bending[l] {
+                let o = &p.objects[l][a];
+                pose.objects[l][a] = re(o);
+                vel.objects[l][a] = o.map(|x| x.v1);
+                bias.objects[l][a] = o.map(|x| x.v2);
+            }
+        }
+        for (f, frame) in p.frames.iter().enumerate() {
+            let r = frame.map(|x| x.re);
+            vel.omega[f] = body_rate(&r, &frame.map(|x| x.v1));
+            bias.omega[f] = body_rate(&r, &frame.map(|x| x.v2));
+            pose.frames[f] = r;
+        }
+        vel.payload = p.payload.map(|x| x.v1);
+        bias.payload = p.payload.map(|x| x.v2);
+        PoseRates {
+            pose,
+            velocity: vel,
+            bias,
+        }
+    }
+}

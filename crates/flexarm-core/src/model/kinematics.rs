@@ -1,0 +1,158 @@
+//! Exact kinematics of the elastic two-link arm (contract section 3).
+//!
+//! Everything here is a function of the generalized coordinates q only, generic
+//! over the scalar, so that velocities, Jacobians and their time derivatives
+//! all come from forward-mode dual numbers seeded along chosen directions.
+//!
+//! A point at distance y along link i sits at
+//! `p(y) = o_i + y g_i + sum_k phi_ik(y) h_ik`, with the link origin `o_i`, the
+//! link axis `g_i = R_i e_y` and the bending vectors `h_ik = d_ik R_i e_z`. These
+//! "link objects" enter every point of the link linearly with constant
+//! coefficients, so the link's kinetic energy is a constant-coefficient
+//! quadratic form in their rates (see `mass_bias.rs`).
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::layout::Layout;
+use super::scalar::{c, mul_rot_x, mul_rot_y, Real};
+use super::spec::MAX_MODES;
+
+/// Index of link 1's body frame R1 in [`Pose::frames`].
+pub const FRAME_LINK1: usize = 0;
+/// Index of the joint-2 housing frame Rt1 (tip frame of link 1).
+pub const FRAME_HOUSING: usize = 1;
+/// Index of link 2's body frame R2.
+pub const FRAME_LINK2: usize = 2;
+/// Index of the end-effector frame R3 (tip frame of link 2).
+pub const FRAME_PAYLOAD: usize = 3;
+/// Number of link objects per link at most: origin, axis, one per bending mode.
+pub const MAX_OBJECTS: usize = 2 + MAX_MODES;
+
+/// The constant geometry kinematics needs: lengths and tip values of the shapes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    /// Coordinate layout.
+    pub layout: Layout,
+    /// Link lengths l1, l2 (m).
+    pub length: [f64; 2],
+    /// Bending shape values at the tip, phi_ik(l_i) (1 for tip-normalized shapes).
+    pub bend_tip: [[f64; MAX_MODES]; 2],
+    /// Bending shape slopes at the tip, phi_ik'(l_i) (1/m).
+    pub bend_slope: [[f64; MAX_MODES]; 2],
+    /// Torsion shape values at the tip, gamma_ik(l_i).
+    pub twist_tip: [[f64; MAX_MODES]; 2],
+    /// Payload centre of gravity in the end-effector frame, e (m).
+    pub payload_offset: [f64; 3],
+}
+
+/// Frames, link objects and key points of the arm at one configuration.
+#[derive(Clone, Copy, Debug)]
+pub struct Pose<D: Real> {
+    /// R1, Rt1, R2, R3 (see the `FRAME_*` indices); columns are the frame's x, y, z axes.
+    pub frames: [Matrix3<D>; 4],
+    /// Per link: `[o_i, g_i, h_i1, .., h_iK]` (m); unused slots are zero.
+    pub objects: [[Vector3<D>; MAX_OBJECTS]; 2],
+    /// Link tips p1, p2 (m).
+    pub tips: [Vector3<D>; 2],
+    /// Payload centre of gravity pc (m).
+    pub payload: Vector3<D>,
+}
+
+impl Geometry {
+    /// Tip slope zeta_i = w_i'(l_i) (rad) and tip twist eta_i(l_i) (rad) of a link.
+    pub fn tip_angles<D: Real>(&self, link: usize, q: &[D]) -> (D, D) {
+        let lay = &self.layout;
+        let mut slope = c::<D>(0.0);
+        for k in 0..lay.bending[link] {
+            slope += q[lay.bend(link, k)] * self.bend_slope[link][k];
+        }
+        let mut twist = c::<D>(0.0);
+        for k in 0..lay.torsion[link] {
+            twist += q[lay.twist(link, k)] * self.twist_tip[link][k];
+        }
+        (slope, twist)
+    }
+
+    /// Tip deflection w_i(l_i) (m) of a link.
+    pub fn tip_deflection<D: Real>(&self, link: usize, q: &[D]) -> D {
+        let lay = &self.layout;
+        let mut w = c::<D>(0.0);
+        for k in 0..lay.bending[link] {
+            w += q[lay.bend(link, k)] * self.bend_tip[link][k];
+        }
+        w
+    }
+
+    /// Link objects of link `link` in frame `r` with origin `origin`; returns the tip.
+    fn link_objects<D: Real>(
+        &self,
+        link: usize,
+        q: &[D],
+        r: &Matrix3<D>,
+        origin: Vector3<D>,
+        out: &mut [Vector3<D>; MAX_OBJECTS],
+    ) -> Vector3<D> {
+        let lay = &self.layout;
+        let g = r.column(1).into_owned();
+        let ez = r.column(2).into_owned();
+        out[0] = origin;
+        out[1] = g;
+        let mut tip = origin + g * c::<D>(self.length[link]);
+        for k in 0..lay.bending[link] {
+            let h = ez * q[lay.bend(link, k)];
+            tip += h * c::<D>(self.bend_tip[link][k]);
+            out[2 + k] = h;
+        }
+        tip
+    }
+
+    /// The pose at configuration `q` (length `layout.dof()`).
+    pub fn pose<D: Real>(&self, q: &[D]) -> Pose<D> {
+        let zero = Vector3::zeros();
+        let mut objects = [[zero; MAX_OBJECTS]; 2];
+        let (s1, c1) = q[0].sin_cos();
+        let r1 = mul_rot_x(&Matrix3::identity(), s1, c1);
+        let p1 = self.link_objects(0, q, &r1, zero, &mut objects[0]);
+        let (zeta1, eta1) = self.tip_angles(0, q);
+        let rt1 = rotate_slope_twist(&r1, zeta1, eta1);
+        let (s2, c2) = q[1].sin_cos();
+        let r2 = mul_rot_x(&rt1, s2, c2);
+        let p2 = self.link_objects(1, q, &r2, p1, &mut objects[1]);
+        let (zeta2, eta2) = self.tip_angles(1, q);
+        let r3 = rotate_slope_twist(&r2, zeta2, eta2);
+        let e = Vector3::new(
+            c::<D>(self.payload_offset[0]),
+            c::<D>(self.payload_offset[1]),
+            c::<D>(self.payload_offset[2]),
+        );
+        let pc = p2 + r3 * e;
+        Pose {
+            frames: [r1, rt1, r2, r3],
+            objects,
+            tips: [p1, p2],
+            payload: pc,
+        }
+    }
+
+    /// Where a rigid arm at the same joint angles would put the payload CG (m).
+    pub fn rigid_payload_position<D: Real>(&self, theta1: D, theta2: D) -> Vector3<D> {
+        let (s1, c1) = theta1.sin_cos();
+        let r1 = mul_rot_x(&Matrix3::identity(), s1, c1);
+        let (s2, c2) = theta2.sin_cos();
+        let r2 = mul_rot_x(&r1, s2, c2);
+        let e = Vector3::new(
+            c::<D>(self.payload_offset[0]),
+            c::<D>(self.payload_offset[1]),
+            c::<D>(self.payload_offset[2]),
+        );
+        r1.column(1) * c::<D>(self.length[0]) + r2.column(1) * c::<D>(self.length[1]) + r2 * e
+    }
+}
+
+/// `R ROTx(zeta) ROTy(eta)`: the tip frame of a link from its body frame.
+#[inline]
+fn rotate_slope_twist<D: Real>(r: &Matrix3<D>, zeta: D, eta: D) -> Matrix3<D> {
+    let (sz, cz) = zeta.sin_cos();
+    let (se, ce) = eta.sin_cos();
+    mul_rot_y(&mul_rot_x(r, sz, cz), se, ce)
+}

@@ -1,0 +1,252 @@
+//! Mass matrix and bias forces from the kinetic and potential energy.
+//!
+//! With `T = 1/2 qdot^T M(q) qdot`, Lagrange's equations read
+//! `M qddot + h = Q`. Every kinetic-energy term of contract section 4 has one
+//! of three forms, and for each the Lagrange terms follow exactly:
+//!
+//! * a constant-coefficient quadratic form in the rates of configuration
+//!   quantities x_a(q) (link translation over the link objects, housing and
+//!   payload CG as point masses): `T = 1/2 sum G_ab xdot_a . xdot_b` gives
+//!   `M_jk = sum G_ab x_a,j . x_b,k` and `h_j = sum G_ab x_a,j . xddot_b|qddot=0`;
+//! * a rigid body with constant body-frame inertia I (payload, housing):
+//!   `M_jk = Omega_j^T I Omega_k`, `h_j = Omega_j . (I Omegadot_b + Omega x I Omega)`;
+//! * the torsion of a link, `1/2 int rhoIp (etadot + Omega_y)^2 dy`: each section is a
+//!   rigid body of inertia rhoIp dy about the link axis, and Euler's equations
+//!   for it integrate to the modal form used below.
+//!
+//! The derivatives of the kinematics are exact (dual numbers), so M and h are
+//! the exact Lagrange terms; the tests check them against the Hessian of the
+//! Lagrangian and the textbook rigid two-link equations.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+use num_dual::{Dual, Dual2};
+
+use super::inertia::{ElasticData, MassData};
+use super::jacobians::PoseTangent;
+use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS};
+use super::scalar::{c, Real};
+use super::spec::MAX_MODES;
+
+/// Scratch space and results of one evaluation; allocated once per model and size.
+#[derive(Clone, Debug)]
+pub struct Terms<S: Real> {
+    /// Mass matrix M(q) (n x n, SI per coordinate pair).
+    pub mass: DMatrix<S>,
+    /// Coriolis and centripetal forces (velocity-quadratic part of h).
+    pub coriolis: DVector<S>,
+    /// Gravity forces dV_g/dq.
+    pub gravity: DVector<S>,
+    /// Elastic forces K q.
+    pub elastic: DVector<S>,
+    /// Damping forces C qdot.
+    pub damping: DVector<S>,
+    cols: Vec<PoseTangent<S>>,
+    weighted: Vec<[Vector3<S>; MAX_OBJECTS]>,
+    buf1: Vec<Dual<S>>,
+    buf2: Vec<Dual2<S>>,
+}
+
+impl<S: Real> Terms<S> {
+    /// Workspace for a model with `n` coordinates.
+    pub fn new(n: usize) -> Self {
+        let z = S::zero();
+        Self {
+            mass: DMatrix::from_element(n, n, z),
+            coriolis: DVector::from_element(n, z),
+            gravity: DVector::from_element(n, z),
+            elastic: DVector::from_element(n, z),
+            damping: DVector::from_element(n, z),
+            cols: vec![PoseTangent::zero(); n],
+            weighted: vec![[Vector3::zeros(); MAX_OBJECTS]; n],
+            buf1: vec![Dual::new(z, z); n],
+            buf2: vec![Dual2::new(z, z, z); n],
+        }
+    }
+
+    /// Number of coordinates this workspace is sized for.
+    pub fn dof(&self) -> usize {
+        self.cols.len()
+    }
+
+    /// Total bias force h = coriolis + gravity + elastic + damping, into `out`.
+    pub fn bias_into(&self, out: &mut DVector<S>) {
+        for i in 0..self.dof() {
+            out[i] = self.coriolis[i] + self.gravity[i] + self.elastic[i] + self.damping[i];
+        }
+    }
+}
+
+/// Evaluates M, the Coriolis, gravity, elastic and damping forces at (q, qdot).
+pub fn evaluate<S: Real>(
+    geo: &Geometry,
+    md: &MassData,
+    ed: &ElasticData,
+    gravity: f64,
+    q: &[S],
+    qd: &[S],
+    t: &mut Terms<S>,
+) {
+    let n = t.dof();
+    for j in 0..n {
+        t.cols[j] = geo.pose_column(q, j, &mut t.buf1);
+    }
+    let rates = geo.pose_rates(q, qd, &mut t.buf2);
+    t.mass.fill(S::zero());
+    t.coriolis.fill(S::zero());
+    t.gravity.fill(S::zero());
+    let g = c::<S>(gravity);
+    let lay = &geo.layout;
+
+    // Link translation: constant Gram form over the link objects.
+    for l in 0..2 {
+        let na = 2 + lay.bending[l];
+        let gram = &md.link_gram[l];
+        for j in 0..n {
+            for a in 0..na {
+                let mut y = Vector3::zeros();
+                for b in 0..na {
+                    y += t.cols[j].objects[l][b] * c::<S>(gram[a][b]);
+                }
+                t.weighted[j][a] = y;
+            }
+        }
+        for j in 0..n {
+            let mut cor = S::zero();
+            let mut grav = S::zero();
+            for a in 0..na {
+                cor += t.weighted[j][a].dot(&rates.bias.objects[l][a]);
+                grav += t.cols[j].objects[l][a].z * gram[0][a];
+            }
+            t.coriolis[j] += cor;
+            t.gravity[j] += grav * g;
+            for k in 0..=j {
+                let mut m = S::zero();
+                for a in 0..na {
+                    m += t.weighted[j][a].dot(&t.cols[k].objects[l][a]);
+                }
+                t.mass[(j, k)] += m;
+            }
+        }
+    }
+
+    // Point masses: housing at p1 (= origin of link 2) and payload CG.
+    let points: [(f64, fn(&PoseTangent<S>) -> Vector3<S>); 2] = [
+        (md.housing_mass, |p| p.objects[1][0]),
+        (md.payload_mass, |p| p.payload),
+    ];
+    for (mass, get) in points {
+        let acc = get(&rates.bias);
+        for j in 0..n {
+            let xj = get(&t.cols[j]);
+            t.coriolis[j] += xj.dot(&acc) * mass;
+            t.gravity[j] += xj.z * (g * mass);
+            for k in 0..=j {
+                t.mass[(j, k)] += xj.dot(&get(&t.cols[k])) * mass;
+            }
+        }
+    }
+
+    // Rigid rotations: housing about its x axis, payload with its full tensor.
+    let mut housing = nalgebra::Matrix3::zeros();
+    housing[(0, 0)] = md.housing_inertia;
+    for (f, inertia) in [(FRAME_HOUSING, housing), (FRAME_PAYLOAD, md.payload_inertia)] {
+        let i_s = inertia.map(c::<S>);
+        let w = rates.velocity.omega[f];
+        let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
+        for j in 0..n {
+            let wj = t.cols[j].omega[f];
+            t.coriolis[j] += wj.dot(&euler);
+            let iwj = i_s * wj;
+            for k in 0..=j {
+                t.mass[(j, k)] += iwj.dot(&t.cols[k].omega[f]);
+            }
+        }
+    }
+
+    // Torsion of each link: u = [Omega_y, adot_1..adot_K], T = 1/2 u^T Gt u.
+    for (l, f) in [(0, FRAME_LINK1), (1, FRAME_LINK2)] {
+        let nt = lay.torsion[l];
+        let gt = &md.torsion_gram[l];
+        let w = rates.velocity.omega[f];
+        let mut u = [S::zero(); MAX_MODES + 1];
+        u[0] = w.y;
+        for k in 0..nt {
+            u[1 + k] = qd[lay.twist(l, k)];
+        }
+        let mut spin = S::zero(); // (Gt u)_0
+        for (b, ub) in u.iter().enumerate().take(nt + 1) {
+            spin += *ub * gt[0][b];
+        }
+        let gyro = w.cross(&Vector3::y()); // Omega x e_y
+        let col = |j: usize, cols: &[PoseTangent<S>]| {
+            let mut uj = [S::zero(); MAX_MODES + 1];
+            uj[0] = cols[j].omega[f].y;
+            for k in 0..nt {
+                if lay.twist(l, k) == j {
+                    uj[1 + k] = S::one();
+                }
+            }
+            uj
+        };
+        for j in 0..n {
+            let uj = col(j, &t.cols);
+            let mut vj = [S::zero(); MAX_MODES + 1];
+            for a in 0..=nt {
+                for b in 0..=nt {
+                    vj[a] += uj[b] * gt[a][b];
+                }
+            }
+            t.coriolis[j] += vj[0] * rates.bias.omega[f].y + t.cols[j].omega[f].dot(&gyro) * spin;
+            for k in 0..=j {
+                let uk = col(k, &t.cols);
+                let mut m = S::zero();
+                for a in 0..=nt {
+                    m += vj[a] * uk[a];
+                }
+                t.mass[(j, k)] += m;
+            }
+        }
+    }
+
+    // Reflected rotor and hub inertias, then symmetrize.
+    t.mass[(0, 0)] += c::<S>(md.joint_inertia[0]);
+    t.mass[(1, 1)] += c::<S>(md.joint_inertia[1]);
+    for j in 0..n {
+        for k in 0..j {
+            t.mass[(k, j)] = t.mass[(j, k)];
+        }
+    }
+    elastic_forces(geo, ed, q, qd, t);
+}
+
+/// Elastic K q and damping C qdot on the elastic coordinates.
+fn elastic_forces<S: Real>(geo: &Geometry, ed: &ElasticData, q: &[S], qd: &[S], t: &mut Terms<S>) {
+    let lay = &geo.layout;
+    t.elastic.fill(S::zero());
+    for l in 0..2 {
+        for (count, stiff, index) in [
+            (lay.bending[l], &ed.bending[l], Geometry::bend_index as fn(&Geometry, usize, usize) -> usize),
+            (lay.torsion[l], &ed.torsion[l], Geometry::twist_index),
+        ] {
+            for j in 0..count {
+                let mut f = S::zero();
+                for k in 0..count {
+                    f += q[index(geo, l, k)] * stiff[j][k];
+                }
+                t.elastic[index(geo, l, j)] = f;
+            }
+        }
+    }
+    for i in 0..t.dof() {
+        t.damping[i] = qd[i] * ed.damping[i];
+    }
+}
+
+impl Geometry {
+    fn bend_index(&self, l: usize, k: usize) -> usize {
+        self.layout.bend(l, k)
+    }
+    fn twist_index(&self, l: usize, k: usize) -> usize {
+        self.layout.twist(l, k)
+    }
+}

@@ -1,0 +1,197 @@
+//! Which elastic fields a model carries and how many modes each has.
+//!
+//! The thesis's five models (RR, TT, TTEL, TTFEL, TFTFEL) are presets of one
+//! general model: each is just a choice of which of the four fields
+//! (torsion of link 1 and 2, in-plane bending of link 1 and 2) are switched on.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::modes::ModeFamily;
+
+/// Largest number of assumed modes allowed per field.
+///
+/// The modal data of one link live in fixed-size arrays of this capacity, so
+/// the right-hand side never allocates.
+pub const MAX_MODES: usize = 6;
+
+/// The thesis's model names (chapter 2), each a preset of [`Fields`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// Rigid-rigid: no elastic field.
+    Rr,
+    /// Torsion of both links, payload as a rigid body at the end-effector origin.
+    Tt,
+    /// Torsion of both links with an eccentric payload (same fields as TT).
+    Ttel,
+    /// Torsion of both links and bending of link 2.
+    Ttfel,
+    /// Torsion and bending of both links.
+    Tftfel,
+}
+
+impl ModelKind {
+    /// Every kind, in the thesis's order.
+    pub const ALL: [ModelKind; 5] = [Self::Rr, Self::Tt, Self::Ttel, Self::Ttfel, Self::Tftfel];
+
+    /// Lower-case name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rr => "rr",
+            Self::Tt => "tt",
+            Self::Ttel => "ttel",
+            Self::Ttfel => "ttfel",
+            Self::Tftfel => "tftfel",
+        }
+    }
+
+    /// The fields this model switches on.
+    pub fn fields(self) -> Fields {
+        let torsion = !matches!(self, Self::Rr);
+        Fields {
+            torsion1: torsion,
+            torsion2: torsion,
+            bending1: matches!(self, Self::Tftfel),
+            bending2: matches!(self, Self::Ttfel | Self::Tftfel),
+        }
+    }
+}
+
+impl fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Error for an unknown model name; lists the allowed names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownModel(pub String);
+
+impl fmt::Display for UnknownModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown model '{}': allowed are rr, tt, ttel, ttfel, tftfel",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownModel {}
+
+impl FromStr for ModelKind {
+    type Err = UnknownModel;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| UnknownModel(s.to_string()))
+    }
+}
+
+/// Which of the four elastic fields are switched on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Fields {
+    /// Torsion eta_1 of link 1.
+    pub torsion1: bool,
+    /// Torsion eta_2 of link 2.
+    pub torsion2: bool,
+    /// In-plane bending w_1 of link 1.
+    pub bending1: bool,
+    /// In-plane bending w_2 of link 2.
+    pub bending2: bool,
+}
+
+/// Everything that selects the model's structure (not its physical parameters).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelSpec {
+    /// Which fields are on.
+    pub kind: ModelKind,
+    /// Modes per bending field that is on (1 to [`MAX_MODES`]).
+    pub bending_modes: usize,
+    /// Modes per torsion field that is on (1 to [`MAX_MODES`]).
+    pub torsion_modes: usize,
+    /// Family of assumed mode shapes.
+    pub mode_family: ModeFamily,
+    /// Structural damping ratio zeta_d of every elastic coordinate (dimensionless, >= 0).
+    pub damping_ratio: f64,
+}
+
+impl ModelSpec {
+    /// The thesis's choice: one mode per field, shapes of the loaded cantilever, no damping.
+    pub fn new(kind: ModelKind) -> Self {
+        Self {
+            kind,
+            bending_modes: 1,
+            torsion_modes: 1,
+            mode_family: ModeFamily::ClampedLoaded,
+            damping_ratio: 0.0,
+        }
+    }
+
+    /// Same spec with `n` modes in every field.
+    pub fn with_modes(mut self, n: usize) -> Self {
+        self.bending_modes = n;
+        self.torsion_modes = n;
+        self
+    }
+
+    /// Same spec with another mode family.
+    pub fn with_family(mut self, family: ModeFamily) -> Self {
+        self.mode_family = family;
+        self
+    }
+
+    /// Same spec with a structural damping ratio.
+    pub fn with_damping(mut self, zeta: f64) -> Self {
+        self.damping_ratio = zeta;
+        self
+    }
+
+    /// Checks mode counts and the damping ratio; the error names the key.
+    pub fn validate(&self) -> Result<(), crate::params::ParamError> {
+        use crate::params::ParamError;
+        for (key, n) in [
+            ("model.bending_modes", self.bending_modes),
+            ("model.torsion_modes", self.torsion_modes),
+        ] {
+            if !(1..=MAX_MODES).contains(&n) {
+                return Err(ParamError {
+                    key: key.into(),
+                    value: n.to_string(),
+                    allowed: format!("must be an integer from 1 to {MAX_MODES}"),
+                });
+            }
+        }
+        if !(self.damping_ratio.is_finite() && self.damping_ratio >= 0.0) {
+            return Err(ParamError {
+                key: "model.damping_ratio".into(),
+                value: self.damping_ratio.to_string(),
+                allowed: "must be a finite number >= 0 (dimensionless)".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_fields_match_the_thesis_table() {
+        for k in ModelKind::ALL {
+            assert_eq!(k.name().parse::<ModelKind>().unwrap(), k);
+        }
+        assert!("rrr".parse::<ModelKind>().is_err());
+        let count = |k: ModelKind| {
+            let f = k.fields();
+            [f.torsion1, f.torsion2, f.bending1, f.bending2]
+                .iter()
+                .filter(|b| **b)
+                .count()
+        };
+        let dof: Vec<usize> = ModelKind::ALL.iter().map(|k| 2 + count(*k)).collect();
+        assert_eq!(dof, vec![2, 4, 4, 5, 6]);
+    }
+}
