@@ -7,3 +7,7 @@ pub mod mass_bias;
 pub mod scalar;
 pub mod spec;
 pub mod dynamics;
+pub mod linearize;
+pub mod tip_body;
+pub mod observe;
+pub mod arm;

@@ -1,0 +1,251 @@
+//! [`ArmModel`]: one physical arm (parameters) under one model spec, built once.
+//!
+//! Building does all the work that does not depend on the state: validating
+//! the inputs, the tip bodies, the mode shapes and their modal integrals, and
+//! the damping coefficients. The result is immutable; simulation state and
+//! scratch live elsewhere ([`Workspace`](super::dynamics::Workspace)).
+
+use std::fmt;
+
+use nalgebra::Matrix3;
+
+use super::dynamics::{Dynamics, DynamicsError};
+use super::inertia::{ElasticData, MassData, MAX_DOF};
+use super::kinematics::{Geometry, MAX_OBJECTS};
+use super::layout::Layout;
+use super::spec::{ModelSpec, MAX_MODES};
+use super::tip_body::TipBody;
+use crate::modes::{
+    BendingModes, ModeError, ModeFamily, Quadrature, TorsionModes, DEFAULT_QUADRATURE_NODES,
+};
+use crate::params::{ArmParams, ParamError};
+
+/// Why a model could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BuildError {
+    /// An input parameter is out of range (names the key).
+    Param(ParamError),
+    /// The mode shapes could not be computed.
+    Modes(ModeError),
+    /// The mass matrix at the initial configuration is not positive definite.
+    Dynamics(DynamicsError),
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Param(e) => e.fmt(f),
+            Self::Modes(e) => write!(f, "mode shapes: {e}"),
+            Self::Dynamics(e) => write!(f, "initial configuration: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl From<ParamError> for BuildError {
+    fn from(e: ParamError) -> Self {
+        Self::Param(e)
+    }
+}
+impl From<ModeError> for BuildError {
+    fn from(e: ModeError) -> Self {
+        Self::Modes(e)
+    }
+}
+
+/// A fully built arm model.
+#[derive(Clone, Debug)]
+pub struct ArmModel {
+    /// The physical parameters it was built from.
+    pub params: ArmParams,
+    /// The model structure.
+    pub spec: ModelSpec,
+    /// Joint angles (rad) at which tip bodies and damping were evaluated.
+    pub initial_joints: [f64; 2],
+    /// The equations of motion.
+    pub dynamics: Dynamics,
+    /// Bending shapes of link 1 and 2 (empty where the field is off).
+    pub bending: [BendingModes; 2],
+    /// Torsion shapes of link 1 and 2 (empty where the field is off).
+    pub torsion: [TorsionModes; 2],
+    /// Rigid tip assemblies of link 1 and 2 at the initial configuration.
+    pub tip_bodies: [TipBody; 2],
+    /// Gauss-Legendre nodes used for the modal integrals.
+    pub quadrature_nodes: usize,
+}
+
+impl ArmModel {
+    /// Builds the model with the default quadrature.
+    pub fn new(params: &ArmParams, spec: &ModelSpec, joints: [f64; 2]) -> Result<Self, BuildError> {
+        Self::with_quadrature(params, spec, joints, DEFAULT_QUADRATURE_NODES, None)
+    }
+
+    /// Builds the model with `nodes` Gauss-Legendre nodes and, optionally, every mode
+    /// shape multiplied by `scale` (a different modal normalization; physics must not change).
+    pub fn with_quadrature(
+        params: &ArmParams,
+        spec: &ModelSpec,
+        joints: [f64; 2],
+        nodes: usize,
+        scale: Option<f64>,
+    ) -> Result<Self, BuildError> {
+        params.validate()?;
+        spec.validate()?;
+        for (i, a) in joints.iter().enumerate() {
+            if !a.is_finite() {
+                return Err(ParamError {
+                    key: format!("initial.theta{}", i + 1),
+                    value: a.to_string(),
+                    allowed: "must be a finite angle (rad)".into(),
+                }
+                .into());
+            }
+        }
+        let layout = Layout::new(spec);
+        let links = [&params.link1, &params.link2];
+        let p = &params.payload;
+        let rigid = Dynamics {
+            geometry: Geometry {
+                layout: Layout { torsion: [0; 2], bending: [0; 2] },
+                length: [links[0].length, links[1].length],
+                bend_tip: [[0.0; MAX_MODES]; 2],
+                bend_slope: [[0.0; MAX_MODES]; 2],
+                twist_tip: [[0.0; MAX_MODES]; 2],
+                payload_offset: p.offset,
+            },
+            mass: MassData {
+                link_gram: [0, 1].map(|i| MassData::rigid_link_gram(links[i].rho_a(), links[i].length)),
+                torsion_gram: [0, 1].map(|i| {
+                    let mut g = [[0.0; MAX_MODES + 1]; MAX_MODES + 1];
+                    g[0][0] = links[i].rho_ip() * links[i].length;
+                    g
+                }),
+                housing_mass: params.hub.mass2,
+                housing_inertia: params.hub.inertia2,
+                payload_mass: p.mass,
+                payload_inertia: Matrix3::from_fn(|r, c| p.inertia[r][c]),
+                joint_inertia: [
+                    params.motor1.reflected_inertia() + params.hub.inertia1,
+                    params.motor2.reflected_inertia(),
+                ],
+            },
+            elastic: ElasticData {
+                bending: [[[0.0; MAX_MODES]; MAX_MODES]; 2],
+                torsion: [[[0.0; MAX_MODES]; MAX_MODES]; 2],
+                damping: [0.0; MAX_DOF],
+            },
+            gravity: params.gravity,
+        };
+        let tip_bodies = rigid.tip_bodies(joints);
+        let mut bending = Vec::with_capacity(2);
+        let mut torsion = Vec::with_capacity(2);
+        for (i, link) in links.iter().enumerate() {
+            let (nb, nt, tip) = (layout.bending[i], layout.torsion[i], tip_bodies[i]);
+            let (b, t) = match spec.mode_family {
+                ModeFamily::ClampedFree => (
+                    BendingModes::clamped_free(link.length, nb)?,
+                    TorsionModes::clamped_free(link.length, nt)?,
+                ),
+                ModeFamily::ClampedLoaded => (
+                    BendingModes::clamped_loaded(link.length, link.rho_a(), tip.mass, tip.bending_inertia, nb)?,
+                    TorsionModes::clamped_loaded(link.length, link.rho_ip(), tip.torsion_inertia, nt)?,
+                ),
+            };
+            let (b, t) = match scale {
+                Some(s) => (b.scaled(&vec![s; nb]), t.scaled(&vec![s; nt])),
+                None => (b, t),
+            };
+            bending.push(b);
+            torsion.push(t);
+        }
+        let mut dynamics = rigid;
+        dynamics.geometry.layout = layout;
+        for (i, link) in links.iter().enumerate() {
+            let quad = Quadrature::new(link.length, nodes)?;
+            let bi = bending[i].integrals(&quad);
+            let ti = torsion[i].integrals(&quad);
+            let (nb, nt) = (layout.bending[i], layout.torsion[i]);
+            let mut gram = [[0.0; MAX_OBJECTS]; MAX_OBJECTS];
+            for a in 0..nb + 2 {
+                for b in 0..nb + 2 {
+                    gram[a][b] = link.rho_a() * bi.gram[(a, b)];
+                }
+            }
+            dynamics.mass.link_gram[i] = gram;
+            for a in 0..nt + 1 {
+                for b in 0..nt + 1 {
+                    dynamics.mass.torsion_gram[i][a][b] = link.rho_ip() * ti.gram[(a, b)];
+                }
+            }
+            for j in 0..nb {
+                dynamics.geometry.bend_tip[i][j] = bending[i].eval(j, link.length)[0];
+                dynamics.geometry.bend_slope[i][j] = bi.tip_slope[j];
+                for k in 0..nb {
+                    dynamics.elastic.bending[i][j][k] = link.ei() * bi.curvature[(j, k)];
+                }
+            }
+            for j in 0..nt {
+                dynamics.geometry.twist_tip[i][j] = torsion[i].eval(j, link.length)[0];
+                for k in 0..nt {
+                    dynamics.elastic.torsion[i][j][k] = link.gj() * ti.twist_rate[(j, k)];
+                }
+            }
+        }
+        dynamics.elastic.damping = damping_coefficients(&dynamics, spec.damping_ratio, joints)
+            .map_err(BuildError::Dynamics)?;
+        let [b0, b1]: [BendingModes; 2] = bending.try_into().expect("two links");
+        let [t0, t1]: [TorsionModes; 2] = torsion.try_into().expect("two links");
+        Ok(Self {
+            params: params.clone(),
+            spec: spec.clone(),
+            initial_joints: joints,
+            dynamics,
+            bending: [b0, b1],
+            torsion: [t0, t1],
+            tip_bodies,
+            quadrature_nodes: nodes,
+        })
+    }
+
+    /// Number of generalized coordinates.
+    pub fn dof(&self) -> usize {
+        self.dynamics.dof()
+    }
+
+    /// Coordinate names in q order.
+    pub fn coordinate_names(&self) -> Vec<String> {
+        self.dynamics.geometry.layout.names()
+    }
+
+    /// The initial configuration with undeformed links.
+    pub fn undeformed(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.dof()];
+        q[0] = self.initial_joints[0];
+        q[1] = self.initial_joints[1];
+        q
+    }
+}
+
+/// `c_j = 2 zeta sqrt(k_jj m_jj)` with m_jj from M at the initial configuration.
+fn damping_coefficients(d: &Dynamics, zeta: f64, joints: [f64; 2]) -> Result<[f64; MAX_DOF], DynamicsError> {
+    let n = d.dof();
+    let mut q = vec![0.0; n];
+    q[..2].copy_from_slice(&joints);
+    let mut ws = d.workspace();
+    let mut qdd = vec![0.0; n];
+    d.forward(&q, &vec![0.0; n], [0.0; 2], &mut ws, &mut qdd)?;
+    let lay = &d.geometry.layout;
+    let mut c = [0.0; MAX_DOF];
+    for l in 0..2 {
+        for k in 0..lay.bending[l] {
+            let i = lay.bend(l, k);
+            c[i] = 2.0 * zeta * (d.elastic.bending[l][k][k] * ws.terms.mass[(i, i)]).sqrt();
+        }
+        for k in 0..lay.torsion[l] {
+            let i = lay.twist(l, k);
+            c[i] = 2.0 * zeta * (d.elastic.torsion[l][k][k] * ws.terms.mass[(i, i)]).sqrt();
+        }
+    }
+    Ok(c)
+}
