@@ -36,7 +36,11 @@ const GL_W: [f64; 5] = [
 fn bend(k: usize, l: f64, y: f64) -> [f64; 3] {
     let p = (k + 2) as i32;
     let s = y / l;
-    [s.powi(p), p as f64 * s.powi(p - 1) / l, (p * (p - 1)) as f64 * s.powi(p - 2) / (l * l)]
+    [
+        s.powi(p),
+        p as f64 * s.powi(p - 1) / l,
+        (p * (p - 1)) as f64 * s.powi(p - 2) / (l * l),
+    ]
 }
 fn twist(k: usize, l: f64, y: f64) -> [f64; 2] {
     let p = (k + 1) as i32;
@@ -44,7 +48,9 @@ fn twist(k: usize, l: f64, y: f64) -> [f64; 2] {
     [s.powi(p), p as f64 * s.powi(p - 1) / l]
 }
 fn nodes(l: f64) -> impl Iterator<Item = (f64, f64)> {
-    GL_X.iter().zip(GL_W).map(move |(x, w)| (0.5 * l * (x + 1.0), 0.5 * l * w))
+    GL_X.iter()
+        .zip(GL_W)
+        .map(move |(x, w)| (0.5 * l * (x + 1.0), 0.5 * l * w))
 }
 
 struct Phys {
@@ -110,7 +116,10 @@ impl Oracle {
     }
 
     /// Frames R1, Rt1, R2, R3 and the functions of position.
-    fn frames<D: DualNum<Primitive = f64> + Copy>(&self, q: &[D]) -> ([Matrix3<D>; 4], Vector3<D>, Vector3<D>) {
+    fn frames<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        q: &[D],
+    ) -> ([Matrix3<D>; 4], Vector3<D>, Vector3<D>) {
         let r1 = rotx(q[0]);
         let (l1, l2) = (P.len[0], P.len[1]);
         let (w1, z1, e1) = self.field(q, 0, l1);
@@ -136,7 +145,11 @@ impl Oracle {
         let half = D::from(0.5);
         let mut t = D::zero();
         for link in 0..2 {
-            let (r, o) = if link == 0 { (fr[0], Vector3::zeros()) } else { (fr[2], p1) };
+            let (r, o) = if link == 0 {
+                (fr[0], Vector3::zeros())
+            } else {
+                (fr[2], p1)
+            };
             let wy = omega(&r).y;
             for (y, wgt) in nodes(P.len[link]) {
                 let (w, _, _) = self.field(&qq, link, y);
@@ -169,7 +182,11 @@ impl Oracle {
         let (fr, p1, p2) = self.frames(q);
         let mut v = D::zero();
         for link in 0..2 {
-            let (r, o) = if link == 0 { (fr[0], Vector3::zeros()) } else { (fr[2], p1) };
+            let (r, o) = if link == 0 {
+                (fr[0], Vector3::zeros())
+            } else {
+                (fr[2], p1)
+            };
             for (y, wgt) in nodes(P.len[link]) {
                 let (w, _, _) = self.field(q, link, y);
                 let p = o + r * Vector3::new(D::zero(), D::from(y), w);
@@ -181,7 +198,8 @@ impl Oracle {
                 for k in 0..self.lay.torsion[link] {
                     rate += q[self.lay.twist(link, k)] * twist(k, P.len[link], y)[1];
                 }
-                v += curv * curv * (0.5 * P.ei[link] * wgt) + rate * rate * (0.5 * P.gj[link] * wgt);
+                v +=
+                    curv * curv * (0.5 * P.ei[link] * wgt) + rate * rate * (0.5 * P.gj[link] * wgt);
             }
         }
         let e = Vector3::new(P.e[0], P.e[1], P.e[2]).map(D::from);
@@ -252,7 +270,12 @@ fn production(lay: Layout) -> Dynamics {
             }
         }
     }
-    Dynamics { geometry: geo, mass: md, elastic: ed, gravity: P.g }
+    Dynamics {
+        geometry: geo,
+        mass: md,
+        elastic: ed,
+        gravity: P.g,
+    }
 }
 
 fn random_state(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
@@ -263,7 +286,9 @@ fn random_state(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     };
-    let q = (0..n).map(|i| if i < 2 { 3.0 * next() } else { 0.08 * next() }).collect();
+    let q = (0..n)
+        .map(|i| if i < 2 { 3.0 * next() } else { 0.08 * next() })
+        .collect();
     let qd = (0..n).map(|_| 2.0 * next()).collect();
     (q, qd)
 }
@@ -300,11 +325,16 @@ fn check(kind: ModelKind, modes: usize) {
         let mut hs = 0.0_f64;
         let mut dh = 0.0_f64;
         for i in 0..n {
-            let qm: Vec<HyperDual64> = (0..n).map(|k| HyperDual64::new(q[k], 0.0, qd[k], 0.0)).collect();
-            let qdm: Vec<HyperDual64> =
-                (0..n).map(|k| HyperDual64::new(qd[k], if k == i { 1.0 } else { 0.0 }, 0.0, 0.0)).collect();
+            let qm: Vec<HyperDual64> = (0..n)
+                .map(|k| HyperDual64::new(q[k], 0.0, qd[k], 0.0))
+                .collect();
+            let qdm: Vec<HyperDual64> = (0..n)
+                .map(|k| HyperDual64::new(qd[k], if k == i { 1.0 } else { 0.0 }, 0.0, 0.0))
+                .collect();
             let mixed = oracle.kinetic(&qm, &qdm).eps1eps2;
-            let qg: Vec<Dual64> = (0..n).map(|k| Dual64::new(q[k], if k == i { 1.0 } else { 0.0 })).collect();
+            let qg: Vec<Dual64> = (0..n)
+                .map(|k| Dual64::new(q[k], if k == i { 1.0 } else { 0.0 }))
+                .collect();
             let qdg: Vec<Dual64> = qd.iter().map(|x| Dual64::from(*x)).collect();
             let dt = oracle.kinetic(&qg, &qdg).eps;
             let dv = oracle.potential(&qg).eps;
@@ -319,7 +349,11 @@ fn check(kind: ModelKind, modes: usize) {
         let qf: Vec<f64> = q.clone();
         let t_or = oracle.kinetic(&qf, &qd);
         let v_or = oracle.potential(&qf);
-        assert!((e.kinetic - t_or).abs() < 1e-11 * t_or.abs().max(1.0), "{kind}: T {} vs {t_or}", e.kinetic);
+        assert!(
+            (e.kinetic - t_or).abs() < 1e-11 * t_or.abs().max(1.0),
+            "{kind}: T {} vs {t_or}",
+            e.kinetic
+        );
         assert!(
             (e.gravity + e.elastic - v_or).abs() < 1e-11 * v_or.abs().max(1.0),
             "{kind}: V {} vs {v_or}",

@@ -76,7 +76,12 @@ fn textbook(a: &Arm, q: [f64; 2], qd: [f64; 2]) -> ([[f64; 2]; 2], [f64; 2], [f6
     let ic = a.ip[(0, 0)];
     let big_a = a.m2 * a.l2 * a.l2 / 3.0 + a.mp * a.l2 * a.l2 + ic;
     let b = (a.m2 / 2.0 + a.mp) * a.l1 * a.l2;
-    let m11 = a.m1 * a.l1 * a.l1 / 3.0 + (a.mh + a.m2 + a.mp) * a.l1 * a.l1 + a.jh + big_a + 2.0 * b * c2 + a.j1;
+    let m11 = a.m1 * a.l1 * a.l1 / 3.0
+        + (a.mh + a.m2 + a.mp) * a.l1 * a.l1
+        + a.jh
+        + big_a
+        + 2.0 * b * c2
+        + a.j1;
     let m12 = big_a + b * c2;
     let m22 = big_a + a.j2;
     let cor = [

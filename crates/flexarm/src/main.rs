@@ -37,7 +37,8 @@ fn modes(model: &ModelArgs, json: bool) -> Result<(), CliError> {
     let m = model.build()?;
     let r = modes_cmd::report(&m)?;
     if json {
-        let text = serde_json::to_string_pretty(&r).map_err(|e| CliError::failure(e.to_string()))?;
+        let text =
+            serde_json::to_string_pretty(&r).map_err(|e| CliError::failure(e.to_string()))?;
         println!("{text}");
     } else {
         print!("{}", modes_cmd::render_text(&r));

@@ -63,17 +63,21 @@ impl ModelArgs {
         })?;
         if let Some(m) = self.payload_mass {
             if !(m.is_finite() && m >= 0.0) {
-                return Err(CliError::input(format!("--payload-mass = {m}: must be >= 0 (kg)")));
+                return Err(CliError::input(format!(
+                    "--payload-mass = {m}: must be >= 0 (kg)"
+                )));
             }
             params.payload = params.payload.with_mass(m);
         }
         if self.centred {
             params.payload = params.payload.centred();
         }
-        let kind: ModelKind = self
-            .model
-            .parse()
-            .map_err(|e: flexarm_core::model::spec::UnknownModel| CliError::input(format!("--model: {e}")))?;
+        let kind: ModelKind =
+            self.model
+                .parse()
+                .map_err(|e: flexarm_core::model::spec::UnknownModel| {
+                    CliError::input(format!("--model: {e}"))
+                })?;
         let spec = ModelSpec {
             kind,
             bending_modes: self.bending_modes,
@@ -81,7 +85,10 @@ impl ModelArgs {
             mode_family: parse_family(&self.family)?,
             damping_ratio: self.damping_ratio,
         };
-        let joints = [self.joints_deg[0].to_radians(), self.joints_deg[1].to_radians()];
+        let joints = [
+            self.joints_deg[0].to_radians(),
+            self.joints_deg[1].to_radians(),
+        ];
         ArmModel::new(&params, &spec, joints).map_err(|e| CliError::input(e.to_string()))
     }
 }

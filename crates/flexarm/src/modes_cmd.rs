@@ -109,13 +109,28 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
         let nb = model.spec.bending_modes;
         let nt = model.spec.torsion_modes;
         let err = |e: flexarm_core::modes::ModeError| CliError::input(e.to_string());
-        let b = BendingModes::clamped_loaded(link.length, link.rho_a(), tip.mass, tip.bending_inertia, nb)
+        let b = BendingModes::clamped_loaded(
+            link.length,
+            link.rho_a(),
+            tip.mass,
+            tip.bending_inertia,
+            nb,
+        )
+        .map_err(err)?;
+        let t = TorsionModes::clamped_loaded(link.length, link.rho_ip(), tip.torsion_inertia, nt)
             .map_err(err)?;
-        let t = TorsionModes::clamped_loaded(link.length, link.rho_ip(), tip.torsion_inertia, nt).map_err(err)?;
         let wb = b.frequencies(link.ei(), link.rho_a());
         let wt = t.frequencies(link.gj(), link.rho_ip());
-        let used_b = if lay.bending[i] > 0 { model.bending[i].eigenvalues().to_vec() } else { vec![] };
-        let used_t = if lay.torsion[i] > 0 { model.torsion[i].eigenvalues().to_vec() } else { vec![] };
+        let used_b = if lay.bending[i] > 0 {
+            model.bending[i].eigenvalues().to_vec()
+        } else {
+            vec![]
+        };
+        let used_t = if lay.torsion[i] > 0 {
+            model.torsion[i].eigenvalues().to_vec()
+        } else {
+            vec![]
+        };
         links.push(LinkReport {
             name: format!("link{}", i + 1),
             length: link.length,
@@ -134,14 +149,22 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
                 frequency_hz: hz(&wb),
                 omega_rad_s: wb,
                 shape_eigenvalues: used_b,
-                in_model: if i == 0 { fields.bending1 } else { fields.bending2 },
+                in_model: if i == 0 {
+                    fields.bending1
+                } else {
+                    fields.bending2
+                },
             },
             torsion: FieldReport {
                 eigenvalues: t.eigenvalues().to_vec(),
                 frequency_hz: hz(&wt),
                 omega_rad_s: wt,
                 shape_eigenvalues: used_t,
-                in_model: if i == 0 { fields.torsion1 } else { fields.torsion2 },
+                in_model: if i == 0 {
+                    fields.torsion1
+                } else {
+                    fields.torsion2
+                },
             },
         });
     }
@@ -172,7 +195,10 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
 }
 
 fn list(v: &[f64], digits: usize) -> String {
-    v.iter().map(|x| format!("{x:.digits$}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x:.digits$}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Human-readable summary of a report.
@@ -196,7 +222,11 @@ pub fn render_text(r: &ModesReport) -> String {
                 list(&f.eigenvalues, 5),
                 list(&f.omega_rad_s, 2),
                 list(&f.frequency_hz, 2),
-                if f.in_model { "" } else { "  (not in this model)" }
+                if f.in_model {
+                    ""
+                } else {
+                    "  (not in this model)"
+                }
             );
         }
     }

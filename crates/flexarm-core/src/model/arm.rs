@@ -107,7 +107,10 @@ impl ArmModel {
         let p = &params.payload;
         let rigid = Dynamics {
             geometry: Geometry {
-                layout: Layout { torsion: [0; 2], bending: [0; 2] },
+                layout: Layout {
+                    torsion: [0; 2],
+                    bending: [0; 2],
+                },
                 length: [links[0].length, links[1].length],
                 bend_tip: [[0.0; MAX_MODES]; 2],
                 bend_slope: [[0.0; MAX_MODES]; 2],
@@ -115,7 +118,8 @@ impl ArmModel {
                 payload_offset: p.offset,
             },
             mass: MassData {
-                link_gram: [0, 1].map(|i| MassData::rigid_link_gram(links[i].rho_a(), links[i].length)),
+                link_gram: [0, 1]
+                    .map(|i| MassData::rigid_link_gram(links[i].rho_a(), links[i].length)),
                 torsion_gram: [0, 1].map(|i| {
                     let mut g = [[0.0; MAX_MODES + 1]; MAX_MODES + 1];
                     g[0][0] = links[i].rho_ip() * links[i].length;
@@ -148,8 +152,19 @@ impl ArmModel {
                     TorsionModes::clamped_free(link.length, nt)?,
                 ),
                 ModeFamily::ClampedLoaded => (
-                    BendingModes::clamped_loaded(link.length, link.rho_a(), tip.mass, tip.bending_inertia, nb)?,
-                    TorsionModes::clamped_loaded(link.length, link.rho_ip(), tip.torsion_inertia, nt)?,
+                    BendingModes::clamped_loaded(
+                        link.length,
+                        link.rho_a(),
+                        tip.mass,
+                        tip.bending_inertia,
+                        nb,
+                    )?,
+                    TorsionModes::clamped_loaded(
+                        link.length,
+                        link.rho_ip(),
+                        tip.torsion_inertia,
+                        nt,
+                    )?,
                 ),
             };
             let (b, t) = match scale {
@@ -228,7 +243,11 @@ impl ArmModel {
 }
 
 /// `c_j = 2 zeta sqrt(k_jj m_jj)` with m_jj from M at the initial configuration.
-fn damping_coefficients(d: &Dynamics, zeta: f64, joints: [f64; 2]) -> Result<[f64; MAX_DOF], DynamicsError> {
+fn damping_coefficients(
+    d: &Dynamics,
+    zeta: f64,
+    joints: [f64; 2],
+) -> Result<[f64; MAX_DOF], DynamicsError> {
     let n = d.dof();
     let mut q = vec![0.0; n];
     q[..2].copy_from_slice(&joints);

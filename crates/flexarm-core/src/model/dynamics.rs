@@ -100,7 +100,15 @@ impl Dynamics {
 
     /// Evaluates M and every part of h at (q, qdot) into a [`Terms`] of any scalar type.
     pub fn terms<S: Real>(&self, q: &[S], qd: &[S], out: &mut Terms<S>) {
-        evaluate(&self.geometry, &self.mass, &self.elastic, self.gravity, q, qd, out);
+        evaluate(
+            &self.geometry,
+            &self.mass,
+            &self.elastic,
+            self.gravity,
+            q,
+            qd,
+            out,
+        );
     }
 
     /// Forward dynamics: `qddot = M^-1 (Q - h)`, Q = [tau1, tau2, 0, ..] (N m).
@@ -145,17 +153,35 @@ impl Dynamics {
 
     /// Energy at (q, qdot), split into kinetic, gravity and elastic parts (J).
     pub fn energy(&self, q: &[f64], qd: &[f64], ws: &mut Workspace) -> Energy {
-        self.terms(q, qd, &mut ws.terms);
-        let n = self.dof();
-        let v = DVector::from_column_slice(&qd[..n]);
-        let kinetic = 0.5 * v.dot(&(&ws.terms.mass * &v));
-        let qv = DVector::from_column_slice(&q[..n]);
-        let elastic = 0.5 * qv.dot(&ws.terms.elastic);
+        let (kinetic, elastic) = self.kinetic_and_strain(q, qd, &mut ws.terms);
         Energy {
             kinetic,
             gravity: self.gravity_potential(q),
             elastic,
         }
+    }
+
+    /// Total energy T + V for any scalar type (for exact time derivatives along a motion).
+    pub fn total_energy<S: Real>(&self, q: &[S], qd: &[S], terms: &mut Terms<S>) -> S {
+        let (t, e) = self.kinetic_and_strain(q, qd, terms);
+        t + e + self.gravity_potential(q)
+    }
+
+    /// Kinetic energy `1/2 qdot^T M qdot` and strain energy `1/2 q^T K q` (J).
+    fn kinetic_and_strain<S: Real>(&self, q: &[S], qd: &[S], terms: &mut Terms<S>) -> (S, S) {
+        self.terms(q, qd, terms);
+        let n = self.dof();
+        let half = S::from(0.5);
+        let (mut t, mut e) = (S::zero(), S::zero());
+        for i in 0..n {
+            let mut mv = S::zero();
+            for k in 0..n {
+                mv += terms.mass[(i, k)] * qd[k];
+            }
+            t += mv * qd[i];
+            e += terms.elastic[i] * q[i];
+        }
+        (t * half, e * half)
     }
 
     /// Gravitational potential `g * sum(mass * height)` (J), heights Z from the joint-1 axis.
@@ -194,14 +220,26 @@ impl Dynamics {
                 ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
                 ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
             }
-            let (qs, qds) = (std::mem::take(&mut ws.q_dual), std::mem::take(&mut ws.qd_dual));
-            evaluate(&self.geometry, &self.mass, &self.elastic, self.gravity, &qs, &qds, &mut ws.dual);
+            let (qs, qds) = (
+                std::mem::take(&mut ws.q_dual),
+                std::mem::take(&mut ws.qd_dual),
+            );
+            evaluate(
+                &self.geometry,
+                &self.mass,
+                &self.elastic,
+                self.gravity,
+                &qs,
+                &qds,
+                &mut ws.dual,
+            );
             ws.q_dual = qs;
             ws.qd_dual = qds;
             // d(qddot) = M^-1 (-dh - dM qddot)
             for r in 0..n {
                 let t = &ws.dual;
-                let mut v = -(t.coriolis[r].eps + t.gravity[r].eps + t.elastic[r].eps + t.damping[r].eps);
+                let mut v =
+                    -(t.coriolis[r].eps + t.gravity[r].eps + t.elastic[r].eps + t.damping[r].eps);
                 for k in 0..n {
                     v -= t.mass[(r, k)].eps * qdd[k];
                 }

@@ -55,10 +55,7 @@ impl Dynamics {
             });
         }
         let chol = mass.clone().cholesky().ok_or(DynamicsError::SingularMass)?;
-        let l_inv = chol
-            .l()
-            .try_inverse()
-            .ok_or(DynamicsError::SingularMass)?;
+        let l_inv = chol.l().try_inverse().ok_or(DynamicsError::SingularMass)?;
         let a = &l_inv * &stiffness * l_inv.transpose();
         let eig = SymmetricEigen::new((&a + a.transpose()) * 0.5);
         let mut order: Vec<usize> = (0..ne).collect();

@@ -23,7 +23,9 @@ use num_dual::{Dual, Dual2};
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::PoseTangent;
-use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS};
+use super::kinematics::{
+    Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS,
+};
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES;
 
@@ -149,7 +151,10 @@ pub fn evaluate<S: Real>(
     // Rigid rotations: housing about its x axis, payload with its full tensor.
     let mut housing = nalgebra::Matrix3::zeros();
     housing[(0, 0)] = md.housing_inertia;
-    for (f, inertia) in [(FRAME_HOUSING, housing), (FRAME_PAYLOAD, md.payload_inertia)] {
+    for (f, inertia) in [
+        (FRAME_HOUSING, housing),
+        (FRAME_PAYLOAD, md.payload_inertia),
+    ] {
         let i_s = inertia.map(c::<S>);
         let w = rates.velocity.omega[f];
         let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
@@ -225,7 +230,11 @@ fn elastic_forces<S: Real>(geo: &Geometry, ed: &ElasticData, q: &[S], qd: &[S], 
     t.elastic.fill(S::zero());
     for l in 0..2 {
         for (count, stiff, index) in [
-            (lay.bending[l], &ed.bending[l], Geometry::bend_index as fn(&Geometry, usize, usize) -> usize),
+            (
+                lay.bending[l],
+                &ed.bending[l],
+                Geometry::bend_index as fn(&Geometry, usize, usize) -> usize,
+            ),
             (lay.torsion[l], &ed.torsion[l], Geometry::twist_index),
         ] {
             for j in 0..count {

@@ -1,13 +1,13 @@
 //! The general elastic two-link arm: kinematics, energies, equations of motion.
+pub mod arm;
+pub mod dynamics;
 pub mod inertia;
 pub mod jacobians;
 pub mod kinematics;
 pub mod layout;
+pub mod linearize;
 pub mod mass_bias;
+pub mod observe;
 pub mod scalar;
 pub mod spec;
-pub mod dynamics;
-pub mod linearize;
 pub mod tip_body;
-pub mod observe;
-pub mod arm;

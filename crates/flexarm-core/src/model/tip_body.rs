@@ -69,7 +69,8 @@ impl Dynamics {
         tensor += axis * axis.transpose() * md.torsion_gram[1][0][0];
         let rot3 = rt.transpose() * pose.frames[FRAME_PAYLOAD];
         let rc = to_tip(pose.payload - pose.tips[0]);
-        tensor += rot3 * md.payload_inertia * rot3.transpose() + point_inertia(md.payload_mass, &rc);
+        tensor +=
+            rot3 * md.payload_inertia * rot3.transpose() + point_inertia(md.payload_mass, &rc);
         let mass1 = md.housing_mass + g[0][0] + md.payload_mass;
         [TipBody::from_tensor(mass1, &tensor), tip2]
     }
