@@ -11,7 +11,7 @@ use num_dual::Dual64;
 
 use super::inertia::{ElasticData, MassData};
 use super::kinematics::Geometry;
-use super::mass_bias::{evaluate, Terms};
+use super::mass_bias::{evaluate, evaluate_rate_derivative, Terms};
 use super::scalar::Real;
 
 /// The equations of motion `M(q) qddot + h(q, qdot) = Q` of one model.
@@ -224,15 +224,21 @@ impl Dynamics {
                 std::mem::take(&mut ws.q_dual),
                 std::mem::take(&mut ws.qd_dual),
             );
-            evaluate(
-                &self.geometry,
-                &self.mass,
-                &self.elastic,
-                self.gravity,
-                &qs,
-                &qds,
-                &mut ws.dual,
-            );
+            let (g, md, ed) = (&self.geometry, &self.mass, &self.elastic);
+            if dir < n {
+                evaluate(g, md, ed, self.gravity, &qs, &qds, &mut ws.dual);
+            } else {
+                evaluate_rate_derivative(
+                    g,
+                    md,
+                    ed,
+                    self.gravity,
+                    &qs,
+                    &qds,
+                    &ws.terms,
+                    &mut ws.dual,
+                );
+            }
             ws.q_dual = qs;
             ws.qd_dual = qds;
             // d(qddot) = M^-1 (-dh - dM qddot)
@@ -240,8 +246,10 @@ impl Dynamics {
                 let t = &ws.dual;
                 let mut v =
                     -(t.coriolis[r].eps + t.gravity[r].eps + t.elastic[r].eps + t.damping[r].eps);
-                for k in 0..n {
-                    v -= t.mass[(r, k)].eps * qdd[k];
+                if dir < n {
+                    for k in 0..n {
+                        v -= t.mass[(r, k)].eps * qdd[k];
+                    }
                 }
                 ws.rhs[r] = v;
             }

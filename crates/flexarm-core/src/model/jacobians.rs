@@ -57,13 +57,29 @@ fn body_rate<S: Real>(r: &Matrix3<S>, dr: &Matrix3<S>) -> Vector3<S> {
 }
 
 impl Geometry {
-    /// Column `j` of the pose Jacobian at q (`buf` is scratch of length dof).
-    pub fn pose_column<S: Real>(&self, q: &[S], j: usize, buf: &mut [Dual<S>]) -> PoseTangent<S> {
+    /// Column `j` of the pose Jacobian at q, given `(sin, cos)` of the chain angles
+    /// at q (`buf` is scratch of length dof).
+    pub fn pose_column<S: Real>(
+        &self,
+        q: &[S],
+        trig: &[(S, S); 6],
+        j: usize,
+        buf: &mut [Dual<S>],
+    ) -> PoseTangent<S> {
         for (i, (b, qi)) in buf.iter_mut().zip(q).enumerate() {
             let e = if i == j { S::one() } else { S::zero() };
             *b = Dual::new(*qi, e);
         }
-        let p = self.pose(&buf[..q.len()]);
+        let da = self.angle_gradient(j);
+        let mut dtrig = [(
+            Dual::new(S::zero(), S::zero()),
+            Dual::new(S::zero(), S::zero()),
+        ); 6];
+        for k in 0..6 {
+            let (s, c) = trig[k];
+            dtrig[k] = (Dual::new(s, c * da[k]), Dual::new(c, -s * da[k]));
+        }
+        let p = self.pose_with_trig(&buf[..q.len()], &dtrig);
         let mut t = PoseTangent::zero();
         for l in 0..2 {
             for a in 0..2 + self.layout.bending[l] {
@@ -77,12 +93,31 @@ impl Geometry {
         t
     }
 
-    /// Pose, rates and bias accelerations at (q, qdot) (`buf` is scratch of length dof).
-    pub fn pose_rates<S: Real>(&self, q: &[S], qd: &[S], buf: &mut [Dual2<S>]) -> PoseRates<S> {
+    /// Pose, rates and bias accelerations at (q, qdot), given `(sin, cos)` of the chain
+    /// angles at q (`buf` is scratch of length dof).
+    pub fn pose_rates<S: Real>(
+        &self,
+        q: &[S],
+        qd: &[S],
+        trig: &[(S, S); 6],
+        buf: &mut [Dual2<S>],
+    ) -> PoseRates<S> {
         for ((b, qi), vi) in buf.iter_mut().zip(q).zip(qd) {
             *b = Dual2::new(*qi, *vi, S::zero());
         }
-        let p = self.pose(&buf[..q.len()]);
+        // The angles are linear in q: along s -> q + s qdot their rate is `w` and
+        // their second derivative 0, so sin -> (s, c w, -s w^2), cos -> (c, -s w, -c w^2).
+        let rates = self.angles(qd);
+        let mut dtrig = [(Dual2::from_re(S::zero()), Dual2::from_re(S::zero())); 6];
+        for k in 0..6 {
+            let (s, c) = trig[k];
+            let w = rates[k];
+            dtrig[k] = (
+                Dual2::new(s, c * w, -s * w * w),
+                Dual2::new(c, -s * w, -c * w * w),
+            );
+        }
+        let p = self.pose_with_trig(&buf[..q.len()], &dtrig);
         let re = |v: &Vector3<Dual2<S>>| v.map(|x| x.re);
         let mut pose = Pose {
             frames: [Matrix3::zeros(); 4],

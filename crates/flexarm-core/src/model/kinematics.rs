@@ -106,20 +106,53 @@ impl Geometry {
         tip
     }
 
+    /// The six rotation angles of the chain at q, all linear in q:
+    /// `[theta1, zeta1, eta1(l1), theta2, zeta2, eta2(l2)]` (rad).
+    pub fn angles<D: Real>(&self, q: &[D]) -> [D; 6] {
+        let (z1, e1) = self.tip_angles(0, q);
+        let (z2, e2) = self.tip_angles(1, q);
+        [q[0], z1, e1, q[1], z2, e2]
+    }
+
+    /// Derivative of each of the six [`angles`](Self::angles) with respect to q_j.
+    pub fn angle_gradient(&self, j: usize) -> [f64; 6] {
+        let lay = &self.layout;
+        let mut g = [0.0; 6];
+        if j < 2 {
+            g[3 * j] = 1.0;
+        }
+        for l in 0..2 {
+            for k in 0..lay.bending[l] {
+                if lay.bend(l, k) == j {
+                    g[3 * l + 1] = self.bend_slope[l][k];
+                }
+            }
+            for k in 0..lay.torsion[l] {
+                if lay.twist(l, k) == j {
+                    g[3 * l + 2] = self.twist_tip[l][k];
+                }
+            }
+        }
+        g
+    }
+
     /// The pose at configuration `q` (length `layout.dof()`).
     pub fn pose<D: Real>(&self, q: &[D]) -> Pose<D> {
+        let trig = self.angles(q).map(|a| a.sin_cos());
+        self.pose_with_trig(q, &trig)
+    }
+
+    /// The pose given `(sin, cos)` of the six [`angles`](Self::angles) (callers that
+    /// evaluate many derivative passes compute the trigonometry once).
+    pub fn pose_with_trig<D: Real>(&self, q: &[D], trig: &[(D, D); 6]) -> Pose<D> {
         let zero = Vector3::zeros();
         let mut objects = [[zero; MAX_OBJECTS]; 2];
-        let (s1, c1) = q[0].sin_cos();
-        let r1 = mul_rot_x(&Matrix3::identity(), s1, c1);
+        let r1 = mul_rot_x(&Matrix3::identity(), trig[0].0, trig[0].1);
         let p1 = self.link_objects(0, q, &r1, zero, &mut objects[0]);
-        let (zeta1, eta1) = self.tip_angles(0, q);
-        let rt1 = rotate_slope_twist(&r1, zeta1, eta1);
-        let (s2, c2) = q[1].sin_cos();
-        let r2 = mul_rot_x(&rt1, s2, c2);
+        let rt1 = mul_rot_y(&mul_rot_x(&r1, trig[1].0, trig[1].1), trig[2].0, trig[2].1);
+        let r2 = mul_rot_x(&rt1, trig[3].0, trig[3].1);
         let p2 = self.link_objects(1, q, &r2, p1, &mut objects[1]);
-        let (zeta2, eta2) = self.tip_angles(1, q);
-        let r3 = rotate_slope_twist(&r2, zeta2, eta2);
+        let r3 = mul_rot_y(&mul_rot_x(&r2, trig[4].0, trig[4].1), trig[5].0, trig[5].1);
         let e = Vector3::new(
             c::<D>(self.payload_offset[0]),
             c::<D>(self.payload_offset[1]),
@@ -147,12 +180,4 @@ impl Geometry {
         );
         r1.column(1) * c::<D>(self.length[0]) + r2.column(1) * c::<D>(self.length[1]) + r2 * e
     }
-}
-
-/// `R ROTx(zeta) ROTy(eta)`: the tip frame of a link from its body frame.
-#[inline]
-fn rotate_slope_twist<D: Real>(r: &Matrix3<D>, zeta: D, eta: D) -> Matrix3<D> {
-    let (sz, cz) = zeta.sin_cos();
-    let (se, ce) = eta.sin_cos();
-    mul_rot_y(&mul_rot_x(r, sz, cz), se, ce)
 }

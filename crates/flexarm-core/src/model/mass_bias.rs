@@ -88,11 +88,58 @@ pub fn evaluate<S: Real>(
     qd: &[S],
     t: &mut Terms<S>,
 ) {
-    let n = t.dof();
-    for j in 0..n {
-        t.cols[j] = geo.pose_column(q, j, &mut t.buf1);
+    let trig = geo.angles(q).map(|a| a.sin_cos());
+    for j in 0..t.dof() {
+        t.cols[j] = geo.pose_column(q, &trig, j, &mut t.buf1);
     }
-    let rates = geo.pose_rates(q, qd, &mut t.buf2);
+    assemble(geo, md, ed, gravity, q, qd, &trig, t, true);
+}
+
+/// Like [`evaluate`] for a qdot-direction derivative: the pose Jacobian depends on q
+/// only, so the f64 columns from an earlier evaluation at the same q are reused
+/// (lifted to the dual type), and the mass matrix (independent of qdot) is skipped.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_rate_derivative<S: Real>(
+    geo: &Geometry,
+    md: &MassData,
+    ed: &ElasticData,
+    gravity: f64,
+    q: &[S],
+    qd: &[S],
+    columns: &Terms<f64>,
+    t: &mut Terms<S>,
+) {
+    let trig = geo.angles(q).map(|a| a.sin_cos());
+    let lift = |v: &Vector3<f64>| v.map(S::from);
+    for (dst, src) in t.cols.iter_mut().zip(&columns.cols) {
+        for l in 0..2 {
+            for a in 0..MAX_OBJECTS {
+                dst.objects[l][a] = lift(&src.objects[l][a]);
+            }
+        }
+        for f in 0..4 {
+            dst.omega[f] = lift(&src.omega[f]);
+        }
+        dst.payload = lift(&src.payload);
+    }
+    assemble(geo, md, ed, gravity, q, qd, &trig, t, false);
+}
+
+/// Accumulates M (when `with_mass`) and the forces from the columns in `t.cols`.
+#[allow(clippy::too_many_arguments)]
+fn assemble<S: Real>(
+    geo: &Geometry,
+    md: &MassData,
+    ed: &ElasticData,
+    gravity: f64,
+    q: &[S],
+    qd: &[S],
+    trig: &[(S, S); 6],
+    t: &mut Terms<S>,
+    with_mass: bool,
+) {
+    let n = t.dof();
+    let rates = geo.pose_rates(q, qd, trig, &mut t.buf2);
     t.mass.fill(S::zero());
     t.coriolis.fill(S::zero());
     t.gravity.fill(S::zero());
@@ -121,6 +168,9 @@ pub fn evaluate<S: Real>(
             }
             t.coriolis[j] += cor;
             t.gravity[j] += grav * g;
+            if !with_mass {
+                continue;
+            }
             for k in 0..=j {
                 let mut m = S::zero();
                 for a in 0..na {
@@ -142,6 +192,9 @@ pub fn evaluate<S: Real>(
             let xj = get(&t.cols[j]);
             t.coriolis[j] += xj.dot(&acc) * mass;
             t.gravity[j] += xj.z * (g * mass);
+            if !with_mass {
+                continue;
+            }
             for k in 0..=j {
                 t.mass[(j, k)] += xj.dot(&get(&t.cols[k])) * mass;
             }
@@ -161,6 +214,9 @@ pub fn evaluate<S: Real>(
         for j in 0..n {
             let wj = t.cols[j].omega[f];
             t.coriolis[j] += wj.dot(&euler);
+            if !with_mass {
+                continue;
+            }
             let iwj = i_s * wj;
             for k in 0..=j {
                 t.mass[(j, k)] += iwj.dot(&t.cols[k].omega[f]);
@@ -202,6 +258,9 @@ pub fn evaluate<S: Real>(
                 }
             }
             t.coriolis[j] += vj[0] * rates.bias.omega[f].y + t.cols[j].omega[f].dot(&gyro) * spin;
+            if !with_mass {
+                continue;
+            }
             for k in 0..=j {
                 let uk = col(k, &t.cols);
                 let mut m = S::zero();

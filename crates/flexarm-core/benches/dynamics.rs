@@ -1,0 +1,72 @@
+//! Forward dynamics and the state Jacobian for every model with 1 and 3 modes per field.
+//!
+//! Run with `cargo bench -p flexarm-core --bench dynamics`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use flexarm_core::model::arm::ArmModel;
+use flexarm_core::model::spec::{ModelKind, ModelSpec};
+use flexarm_core::params::presets;
+use nalgebra::DMatrix;
+use std::hint::black_box;
+
+fn state(m: &ArmModel) -> (Vec<f64>, Vec<f64>) {
+    let n = m.dof();
+    let q: Vec<f64> = (0..n)
+        .map(|i| if i < 2 { 0.4 + 0.1 * i as f64 } else { 1e-4 })
+        .collect();
+    let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.05 * i as f64).collect();
+    (q, qd)
+}
+
+fn bench(c: &mut Criterion) {
+    let p = presets::thesis();
+    let mut fwd = c.benchmark_group("forward_dynamics");
+    for kind in ModelKind::ALL {
+        for modes in [1, 3] {
+            if kind == ModelKind::Rr && modes == 3 {
+                continue;
+            }
+            let m =
+                ArmModel::new(&p, &ModelSpec::new(kind).with_modes(modes), [0.26, 0.26]).unwrap();
+            let (q, qd) = state(&m);
+            let mut ws = m.dynamics.workspace();
+            let mut qdd = vec![0.0; m.dof()];
+            fwd.bench_function(BenchmarkId::new(kind.name(), modes), |b| {
+                b.iter(|| {
+                    m.dynamics
+                        .forward(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut qdd)
+                        .unwrap()
+                })
+            });
+        }
+    }
+    fwd.finish();
+    let mut jac = c.benchmark_group("state_jacobian");
+    for kind in ModelKind::ALL {
+        for modes in [1, 3] {
+            if kind == ModelKind::Rr && modes == 3 {
+                continue;
+            }
+            let m =
+                ArmModel::new(&p, &ModelSpec::new(kind).with_modes(modes), [0.26, 0.26]).unwrap();
+            let (q, qd) = state(&m);
+            let mut ws = m.dynamics.workspace();
+            let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
+            jac.bench_function(BenchmarkId::new(kind.name(), modes), |b| {
+                b.iter(|| {
+                    m.dynamics
+                        .state_jacobian(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut j)
+                        .unwrap()
+                })
+            });
+        }
+    }
+    jac.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(300)).measurement_time(std::time::Duration::from_secs(1));
+    targets = bench
+}
+criterion_main!(benches);

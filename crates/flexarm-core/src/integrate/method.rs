@@ -1,0 +1,108 @@
+//! [`Method`]: which diffsol integrator to use, with its user-facing names.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// The integration methods, all provided by diffsol 0.19.
+///
+/// | name       | diffsol solver        | order        | stability                     |
+/// |------------|-----------------------|--------------|-------------------------------|
+/// | `bdf`      | variable-order BDF    | 1-5          | A-stable only at orders 1-2   |
+/// | `esdirk34` | ESDIRK 3(4)           | 3 (emb. 4)   | L-stable                      |
+/// | `trbdf2`   | TR-BDF2               | 2 (emb. 3)   | L-stable                      |
+/// | `rk`       | Tsitouras 5(4) (ERK)  | 5 (emb. 4)   | explicit: not for stiff modes |
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
+    /// diffsol's `Bdf`). Cheap per step; orders 3-5 are not A-stable and damp or destabilise
+    /// lightly damped modes whose `h * lambda` lies near the imaginary axis.
+    Bdf,
+    /// Explicit-first-stage singly diagonally implicit Runge-Kutta, order 3 with an order-4
+    /// embedded estimate (Jørgensen, Kristensen & Thomsen 2018, gamma = 0.4359). L-stable: safe for stiff oscillatory modes.
+    Esdirk34,
+    /// TR-BDF2 (trapezoidal stage then BDF2 stage), order 2, L-stable.
+    TrBdf2,
+    /// Tsitouras 5(4) explicit Runge-Kutta (name `rk`). No Jacobian, no linear solves; the
+    /// step is limited by stability to about `3.5 / |lambda_max|` on stiff problems.
+    Tsit45,
+}
+
+impl Method {
+    /// All methods, in the order of [`Method::NAMES`].
+    pub const ALL: [Method; 4] = [
+        Method::Bdf,
+        Method::Esdirk34,
+        Method::TrBdf2,
+        Method::Tsit45,
+    ];
+
+    /// The accepted names, in the order of [`Method::ALL`].
+    pub const NAMES: [&'static str; 4] = ["bdf", "esdirk34", "trbdf2", "rk"];
+
+    /// The name used by [`FromStr`] and [`fmt::Display`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Bdf => "bdf",
+            Method::Esdirk34 => "esdirk34",
+            Method::TrBdf2 => "trbdf2",
+            Method::Tsit45 => "rk",
+        }
+    }
+
+    /// True for the methods that solve a nonlinear system per step and use the Jacobian.
+    pub fn is_implicit(self) -> bool {
+        !matches!(self, Method::Tsit45)
+    }
+
+    /// Classical order of the propagated solution (the maximum order for BDF).
+    pub fn order(self) -> usize {
+        match self {
+            Method::Bdf => 5,
+            Method::Esdirk34 => 3,
+            Method::TrBdf2 => 2,
+            Method::Tsit45 => 5,
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Error of parsing a [`Method`] from an unknown name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParseMethodError {
+    /// The rejected input.
+    pub input: String,
+}
+
+impl fmt::Display for ParseMethodError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown integration method '{}': allowed names are {}",
+            self.input,
+            Method::NAMES.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for ParseMethodError {}
+
+impl FromStr for Method {
+    type Err = ParseMethodError;
+
+    /// Parses one of `bdf`, `esdirk34`, `trbdf2`, `rk` (ASCII case-insensitive, surrounding
+    /// whitespace ignored).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let key = s.trim().to_ascii_lowercase();
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == key)
+            .ok_or_else(|| ParseMethodError {
+                input: s.to_string(),
+            })
+    }
+}

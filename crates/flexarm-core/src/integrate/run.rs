@@ -1,0 +1,230 @@
+//! Input validation, diffsol problem setup and method dispatch for one run.
+
+use std::ops::ControlFlow;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::Instant;
+
+use diffsol::{NalgebraLU, OdeBuilder, OdeSolverMethod, OdeSolverProblem, OdeSolverState, Tableau};
+
+use super::diffsol_driver::{drive, Drive, Sink};
+use super::equations::{Equations, M};
+use super::method::Method;
+use super::options::SolverOptions;
+use super::solution::{IntegrateError, RunReport, Status};
+use super::stats::SolverStats;
+use super::system::OdeSystem;
+
+/// Relative size of the step-collapse threshold: a step below
+/// `STEP_COLLAPSE * max(|t0|, |t_end|, t_end - t0)` ends the run.
+pub const STEP_COLLAPSE: f64 = 1e-14;
+
+/// Checks the inputs of a run.
+pub(crate) fn validate<S: OdeSystem + ?Sized>(
+    system: &S,
+    x0: &[f64],
+    t_out: &[f64],
+    options: &SolverOptions,
+) -> Result<(), IntegrateError> {
+    options.validate()?;
+    if t_out.len() < 2 {
+        return Err(IntegrateError::TooFewOutputTimes { len: t_out.len() });
+    }
+    if let Some(index) = t_out.iter().position(|t| !t.is_finite()) {
+        return Err(IntegrateError::NonFiniteTime { index });
+    }
+    if let Some(index) = (1..t_out.len()).find(|&i| t_out[i] <= t_out[i - 1]) {
+        return Err(IntegrateError::TimesNotIncreasing { index });
+    }
+    let n = system.dim();
+    if n == 0 {
+        return Err(IntegrateError::EmptySystem);
+    }
+    if x0.len() != n {
+        return Err(IntegrateError::StateLength {
+            expected: n,
+            got: x0.len(),
+        });
+    }
+    if let Some(index) = x0.iter().position(|v| !v.is_finite()) {
+        return Err(IntegrateError::NonFiniteInitialState { index });
+    }
+    Ok(())
+}
+
+/// Validates, sets up and runs one integration, streaming samples into `sink`
+/// (`t_out[0]` with `x0` first).
+pub(crate) fn run<S: OdeSystem + ?Sized>(
+    system: &S,
+    method: Method,
+    x0: &[f64],
+    t_out: &[f64],
+    options: &SolverOptions,
+    sink: &mut Sink<'_>,
+) -> Result<RunReport, IntegrateError> {
+    validate(system, x0, t_out, options)?;
+    let start = Instant::now();
+    let (t0, t_end) = (t_out[0], t_out[t_out.len() - 1]);
+    let h_min = (STEP_COLLAPSE * t0.abs().max(t_end.abs()).max(t_end - t0)).max(f64::EPSILON);
+
+    let mut report = RunReport {
+        samples: 0,
+        stats: SolverStats::default(),
+        status: Status::Complete,
+    };
+    let finish = |mut report: RunReport| {
+        report.stats.wall_time_s = start.elapsed().as_secs_f64();
+        report
+    };
+
+    // the first sample is the initial state; f must be finite there
+    report.samples = 1;
+    if sink(t0, x0).is_break() {
+        report.status = Status::Stopped { time: t0 };
+        return Ok(finish(report));
+    }
+    let mut dx = vec![0.0; x0.len()];
+    system.rhs(t0, x0, &mut dx);
+    report.stats.rhs_evals = 1;
+    if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+        report.status = Status::Failed {
+            time: t0,
+            reason: format!("f(t0, x0) component {i} is non-finite"),
+        };
+        return Ok(finish(report));
+    }
+
+    let mut problem = OdeBuilder::<M>::new()
+        .t0(t0)
+        .h0(1.0)
+        .rtol(options.rtol)
+        .atol([options.atol])
+        .build_from_eqn(Equations::new(system, x0))
+        .map_err(|e| IntegrateError::Setup(e.to_string()))?;
+    problem.ode_options.min_timestep = h_min;
+    problem.ode_options.max_number_timesteps = usize::MAX;
+
+    let mut d = Drive {
+        t_out,
+        max_step: options.max_step,
+        max_steps: options.max_steps,
+        h_min,
+        sink,
+        next: 1,
+        t_last: t0,
+    };
+    let first_step = |h_est: f64| {
+        let h = options.initial_step.unwrap_or(h_est);
+        let h = if h.is_finite() && h > 0.0 {
+            h
+        } else {
+            1e-6 * (t_end - t0)
+        };
+        h.min(options.max_step.unwrap_or(f64::INFINITY))
+            .min(t_end - t0)
+    };
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        dispatch(&problem, system, method, first_step, &mut d)
+    }));
+    let (status, diffsol_stats) = match outcome {
+        Ok(Ok(pair)) => pair,
+        Ok(Err(msg)) => (
+            Status::Failed {
+                time: d.t_last,
+                reason: format!("solver setup failed: {msg}"),
+            },
+            None,
+        ),
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_string());
+            (
+                Status::Failed {
+                    time: d.t_last,
+                    reason: format!("internal panic in the solver or the system: {msg}"),
+                },
+                None,
+            )
+        }
+    };
+    report.samples = d.next;
+    report.status = status;
+    if let Some(s) = diffsol_stats {
+        report.stats.absorb_diffsol(&s);
+    }
+    report.stats.rhs_evals += problem.eqn.counters.rhs.get();
+    report.stats.jacobian_evals = problem.eqn.counters.jacobian.get();
+    Ok(finish(report))
+}
+
+type DiffsolStats = diffsol::ode_solver::OdeSolverStatistics;
+
+/// Creates the solver for `method` (with the first step from `first_step(diffsol_estimate)`)
+/// and runs the step loop.
+fn dispatch<S: OdeSystem + ?Sized>(
+    problem: &OdeSolverProblem<Equations<'_, S>>,
+    system: &S,
+    method: Method,
+    first_step: impl Fn(f64) -> f64,
+    d: &mut Drive<'_, '_>,
+) -> Result<(Status, Option<DiffsolStats>), String> {
+    let err = |e: diffsol::DiffsolError| e.to_string();
+    macro_rules! go {
+        ($solver:expr) => {{
+            let mut solver = $solver.map_err(err)?;
+            let status = drive(&mut solver, system, d);
+            Ok((status, Some(solver.get_statistics().clone())))
+        }};
+    }
+    match method {
+        Method::Bdf => {
+            let mut state = problem.bdf_state::<NalgebraLU<f64>>().map_err(err)?;
+            *state.as_mut().h = first_step(state.as_ref().h);
+            go!(problem.bdf_solver::<NalgebraLU<f64>>(state))
+        }
+        Method::Esdirk34 | Method::TrBdf2 => {
+            let tableau = if method == Method::Esdirk34 {
+                Tableau::<f64>::esdirk34()
+            } else {
+                Tableau::<f64>::tr_bdf2()
+            };
+            let mut state = problem
+                .rk_state_and_consistent::<NalgebraLU<f64>>(&tableau)
+                .map_err(err)?;
+            *state.as_mut().h = first_step(state.as_ref().h);
+            go!(problem.sdirk_solver::<NalgebraLU<f64>, _>(state, tableau))
+        }
+        Method::Tsit45 => {
+            let tableau = Tableau::<f64>::tsit45();
+            let mut state = problem.rk_state(&tableau).map_err(err)?;
+            *state.as_mut().h = first_step(state.as_ref().h);
+            go!(problem.explicit_rk_solver(state, tableau))
+        }
+    }
+}
+
+/// `run` collecting every sample into vectors.
+pub(crate) fn run_collect<S: OdeSystem + ?Sized>(
+    system: &S,
+    method: Method,
+    x0: &[f64],
+    t_out: &[f64],
+    options: &SolverOptions,
+) -> Result<super::Solution, IntegrateError> {
+    let mut times = Vec::with_capacity(t_out.len());
+    let mut states = Vec::with_capacity(t_out.len());
+    let mut sink = |t: f64, x: &[f64]| {
+        times.push(t);
+        states.push(x.to_vec());
+        ControlFlow::Continue(())
+    };
+    let report = run(system, method, x0, t_out, options, &mut sink)?;
+    Ok(super::Solution {
+        times,
+        states,
+        stats: report.stats,
+        status: report.status,
+    })
+}

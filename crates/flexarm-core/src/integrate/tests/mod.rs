@@ -1,0 +1,8 @@
+//! Tests of the integrators against problems with known solutions.
+mod accuracy;
+mod api;
+mod failure;
+mod measure;
+mod problems;
+mod snapshot;
+mod stiff;
