@@ -3,3 +3,4 @@ pub mod integrate;
 pub mod model;
 pub mod modes;
 pub mod params;
+pub mod sim;

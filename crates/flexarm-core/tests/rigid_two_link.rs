@@ -10,19 +10,8 @@ use flexarm_core::model::mass_bias::Terms;
 use flexarm_core::model::spec::{ModelKind, ModelSpec, MAX_MODES};
 use nalgebra::Matrix3;
 
-struct Arm {
-    l1: f64,
-    l2: f64,
-    m1: f64,
-    m2: f64,
-    mh: f64,
-    jh: f64,
-    mp: f64,
-    ip: Matrix3<f64>,
-    j1: f64,
-    j2: f64,
-    g: f64,
-}
+mod common;
+use common::{textbook, Arm};
 
 const ARM: Arm = Arm {
     l1: 0.8,
@@ -68,31 +57,6 @@ fn dynamics(a: &Arm) -> Dynamics {
         },
         gravity: a.g,
     }
-}
-
-/// Textbook M, Coriolis/centripetal and gravity terms (angles from +Y toward +Z).
-fn textbook(a: &Arm, q: [f64; 2], qd: [f64; 2]) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
-    let (s2, c2) = q[1].sin_cos();
-    let ic = a.ip[(0, 0)];
-    let big_a = a.m2 * a.l2 * a.l2 / 3.0 + a.mp * a.l2 * a.l2 + ic;
-    let b = (a.m2 / 2.0 + a.mp) * a.l1 * a.l2;
-    let m11 = a.m1 * a.l1 * a.l1 / 3.0
-        + (a.mh + a.m2 + a.mp) * a.l1 * a.l1
-        + a.jh
-        + big_a
-        + 2.0 * b * c2
-        + a.j1;
-    let m12 = big_a + b * c2;
-    let m22 = big_a + a.j2;
-    let cor = [
-        -b * s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
-        b * s2 * qd[0] * qd[0],
-    ];
-    let c1 = q[0].cos();
-    let c12 = (q[0] + q[1]).cos();
-    let g2 = a.g * (a.m2 / 2.0 + a.mp) * a.l2 * c12;
-    let g1 = a.g * (a.m1 / 2.0 + a.mh + a.m2 + a.mp) * a.l1 * c1 + g2;
-    ([[m11, m12], [m12, m22]], cor, [g1, g2])
 }
 
 /// Small deterministic generator (xorshift) so the random states are reproducible.

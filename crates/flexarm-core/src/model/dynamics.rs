@@ -135,6 +135,15 @@ impl Dynamics {
         Ok(())
     }
 
+    /// Solves `M x = v` in place with the mass matrix of the last [`forward`](Self::forward)
+    /// or [`state_jacobian`](Self::state_jacobian) call.
+    pub fn solve_mass(&self, ws: &mut Workspace, v: &mut [f64]) {
+        let n = self.dof();
+        ws.rhs.as_mut_slice().copy_from_slice(&v[..n]);
+        solve(ws);
+        v[..n].copy_from_slice(ws.rhs.as_slice());
+    }
+
     /// Cholesky factorization of the mass matrix in `ws.terms`, reusing the
     /// previous factor's storage (no allocation).
     fn factorize(&self, ws: &mut Workspace) -> Result<(), DynamicsError> {

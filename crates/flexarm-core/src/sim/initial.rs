@@ -1,0 +1,140 @@
+//! Initial states: undeformed, static equilibrium under gravity, or explicit.
+
+use nalgebra::{DMatrix, DVector};
+use num_dual::Dual64;
+
+use crate::model::arm::ArmModel;
+use crate::model::mass_bias::Terms;
+
+/// How the elastic coordinates start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitialFlex {
+    /// All elastic coordinates zero.
+    Undeformed,
+    /// Static equilibrium under gravity with the joints held at their initial angles.
+    Static,
+    /// Given values of the elastic coordinates (contract order after theta1, theta2).
+    Explicit(Vec<f64>),
+}
+
+/// An initial state and, for `Static`, how well equilibrium was reached.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialState {
+    /// q at t = 0.
+    pub q: Vec<f64>,
+    /// qdot at t = 0 (rad/s, m/s).
+    pub qd: Vec<f64>,
+    /// Norm of the elastic generalized force left at equilibrium (SI), `None` unless static.
+    pub residual: Option<f64>,
+    /// Newton iterations used (0 unless static).
+    pub iterations: usize,
+}
+
+/// Why an initial state could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitialError {
+    /// Explicit values of the wrong length.
+    Length { expected: usize, got: usize },
+    /// A non-finite value.
+    NonFinite,
+    /// The elastic stiffness (with gravity) is singular: no unique equilibrium.
+    Singular,
+}
+
+impl std::fmt::Display for InitialError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Length { expected, got } => write!(
+                f,
+                "initial.flex has {got} values: the model has {expected} elastic coordinates"
+            ),
+            Self::NonFinite => f.write_str("initial state is not finite"),
+            Self::Singular => {
+                f.write_str("static equilibrium: the stiffness with gravity is singular")
+            }
+        }
+    }
+}
+
+impl std::error::Error for InitialError {}
+
+/// Builds the initial state at the model's initial joint angles with joint rates `rates` (rad/s).
+pub fn initial_state(
+    model: &ArmModel,
+    flex: &InitialFlex,
+    rates: [f64; 2],
+) -> Result<InitialState, InitialError> {
+    let n = model.dof();
+    let mut q = model.undeformed();
+    let mut qd = vec![0.0; n];
+    qd[..2].copy_from_slice(&rates);
+    let (mut residual, mut iterations) = (None, 0);
+    match flex {
+        InitialFlex::Undeformed => {}
+        InitialFlex::Explicit(v) => {
+            if v.len() != n - 2 {
+                return Err(InitialError::Length {
+                    expected: n - 2,
+                    got: v.len(),
+                });
+            }
+            q[2..].copy_from_slice(v);
+        }
+        InitialFlex::Static => {
+            let (r, it) = static_equilibrium(model, &mut q)?;
+            residual = Some(r);
+            iterations = it;
+        }
+    }
+    if q.iter().chain(&qd).any(|x| !x.is_finite()) {
+        return Err(InitialError::NonFinite);
+    }
+    Ok(InitialState {
+        q,
+        qd,
+        residual,
+        iterations,
+    })
+}
+
+/// Newton's method on the elastic rows of dV/dq (gravity + strain) with the joints
+/// fixed; the Hessian comes from dual numbers. Returns the final residual norm and
+/// the number of iterations.
+fn static_equilibrium(model: &ArmModel, q: &mut [f64]) -> Result<(f64, usize), InitialError> {
+    let d = &model.dynamics;
+    let n = d.dof();
+    let ne = n - 2;
+    if ne == 0 {
+        return Ok((0.0, 0));
+    }
+    let mut terms = Terms::<Dual64>::new(n);
+    let zero = vec![Dual64::from(0.0); n];
+    let mut hess = DMatrix::zeros(ne, ne);
+    let mut grad = DVector::zeros(ne);
+    let mut norm = f64::INFINITY;
+    for it in 0..30 {
+        for j in 0..ne {
+            let qs: Vec<Dual64> = (0..n)
+                .map(|i| Dual64::new(q[i], if i == j + 2 { 1.0 } else { 0.0 }))
+                .collect();
+            d.terms(&qs, &zero, &mut terms);
+            for i in 0..ne {
+                hess[(i, j)] = terms.gravity[i + 2].eps + terms.elastic[i + 2].eps;
+                grad[i] = terms.gravity[i + 2].re + terms.elastic[i + 2].re;
+            }
+        }
+        norm = grad.norm();
+        if norm < 1e-13 * (1.0 + hess.amax()) || it == 29 {
+            return Ok((norm, it));
+        }
+        let step = hess
+            .clone()
+            .lu()
+            .solve(&grad)
+            .ok_or(InitialError::Singular)?;
+        for i in 0..ne {
+            q[i + 2] -= step[i];
+        }
+    }
+    Ok((norm, 30))
+}

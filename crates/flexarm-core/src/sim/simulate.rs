@@ -1,0 +1,241 @@
+//! [`simulate`]: dynamics, controller, integrator and observer composed.
+
+use std::fmt;
+use std::ops::ControlFlow;
+use std::str::FromStr;
+
+use super::arm_system::ArmSystem;
+use super::controller::Controller;
+use super::initial::InitialState;
+use super::sample::Sample;
+use crate::integrate::{
+    integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
+};
+use crate::model::arm::ArmModel;
+
+/// A method by name, or `auto` (chosen from the model's stiffness, see [`auto_method`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodChoice {
+    /// Pick from the stiffness.
+    Auto,
+    /// This method.
+    Fixed(Method),
+}
+
+impl FromStr for MethodChoice {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.eq_ignore_ascii_case("auto") {
+            return Ok(Self::Auto);
+        }
+        s.parse::<Method>().map(Self::Fixed).map_err(|_| {
+            format!("unknown method '{s}': allowed are auto, bdf, esdirk34, trbdf2, rk")
+        })
+    }
+}
+
+/// What to simulate and how finely.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// End time (s), > 0.
+    pub end_time: f64,
+    /// Output sample interval (s), > 0 and <= end_time.
+    pub output_dt: f64,
+    /// Integration method.
+    pub method: MethodChoice,
+    /// Tolerances and step limits.
+    pub solver: SolverOptions,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            end_time: 2.0,
+            output_dt: 0.002,
+            method: MethodChoice::Auto,
+            solver: SolverOptions::default(),
+        }
+    }
+}
+
+/// Energy bookkeeping of a run (J).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyDrift {
+    /// Total energy at t = 0.
+    pub initial: f64,
+    /// Total energy at the last sample.
+    pub last: f64,
+    /// `max |E(t) - E(0)| / scale`, scale = max(|E(0)|, largest kinetic energy of the run, 1e-12 J).
+    pub max_relative_deviation: f64,
+}
+
+/// The outcome of a run: samples up to where it got, and how the solver fared.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    /// Method actually used.
+    pub method: Method,
+    /// One row per output time reached.
+    pub samples: Vec<Sample>,
+    /// The full state [q, qdot] at each sample.
+    pub states: Vec<Vec<f64>>,
+    /// Solver statistics.
+    pub stats: SolverStats,
+    /// Complete, or failed (time and reason) with the samples computed so far.
+    pub status: Status,
+    /// Energy drift over the samples.
+    pub energy: EnergyDrift,
+}
+
+/// Bad simulation options.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// An option out of range: field, value, what is allowed.
+    Option {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    /// Rejected by the integrator.
+    Integrate(IntegrateError),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Option {
+                field,
+                value,
+                allowed,
+            } => write!(f, "{field} = {value}: {allowed}"),
+            Self::Integrate(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl SimOptions {
+    /// Checks end time and output step (the solver options are checked by the integrator).
+    pub fn validate(&self) -> Result<(), SimError> {
+        if !(self.end_time.is_finite() && self.end_time > 0.0) {
+            return Err(SimError::Option {
+                field: "simulation.end_time",
+                value: self.end_time,
+                allowed: "must be > 0 (s)",
+            });
+        }
+        if !(self.output_dt.is_finite() && self.output_dt > 0.0 && self.output_dt <= self.end_time)
+        {
+            return Err(SimError::Option {
+                field: "simulation.output_dt",
+                value: self.output_dt,
+                allowed: "must be > 0 and <= simulation.end_time (s)",
+            });
+        }
+        Ok(())
+    }
+
+    /// Output times 0, dt, 2 dt, ... and the end time itself.
+    pub fn output_times(&self) -> Vec<f64> {
+        let k = (self.end_time / self.output_dt * (1.0 + 1e-12)).floor() as usize;
+        let mut t: Vec<f64> = (0..=k).map(|i| i as f64 * self.output_dt).collect();
+        if self.end_time - t[k] > 1e-9 * self.output_dt {
+            t.push(self.end_time);
+        } else {
+            t[k] = self.end_time;
+        }
+        t
+    }
+}
+
+/// The `auto` rule: explicit Tsit45 when the fastest locked-joint mode does not limit
+/// its step, ESDIRK34 otherwise. An explicit step is stable for about `h < 3 / omega_max`;
+/// a fourth-order step that meets `rtol` on the joint motion (time scale about 1 s) is
+/// about `h_acc = rtol^(1/4)` s, and an implicit step costs about five explicit ones,
+/// so the explicit method wins while `omega_max < 15 / h_acc`.
+pub fn auto_method(model: &ArmModel, q0: &[f64], rtol: f64) -> Method {
+    let omega_max = model
+        .dynamics
+        .linearize_locked(q0)
+        .map(|l| l.omega.iter().fold(0.0_f64, |a, w| a.max(w.abs())))
+        .unwrap_or(f64::INFINITY);
+    let h_acc = rtol.powf(0.25);
+    if omega_max < 15.0 / h_acc {
+        Method::Tsit45
+    } else {
+        Method::Esdirk34
+    }
+}
+
+/// Simulates `model` driven by `controller` from `init`.
+pub fn simulate<C: Controller + ?Sized>(
+    model: &ArmModel,
+    controller: &C,
+    init: &InitialState,
+    opts: &SimOptions,
+) -> Result<SimResult, SimError> {
+    opts.validate()?;
+    let d = &model.dynamics;
+    let n = d.dof();
+    let method = match opts.method {
+        MethodChoice::Fixed(m) => m,
+        MethodChoice::Auto => auto_method(model, &init.q, opts.solver.rtol),
+    };
+    let system = ArmSystem::new(d, controller);
+    let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
+    let mut ws = d.workspace();
+    let (mut samples, mut states) = (Vec::new(), Vec::new());
+    let observer = |t: f64, x: &[f64]| {
+        let (q, qd) = x.split_at(n);
+        let o = d.observe(q);
+        samples.push(Sample {
+            t,
+            theta: [q[0], q[1]],
+            dtheta: [qd[0], qd[1]],
+            w_tip: o.tip_deflection,
+            eta_tip: o.tip_twist,
+            ee: o.end_effector.into(),
+            ee_dev: o.deviation(),
+            tau: controller.torques(t, q, qd),
+            energy: d.energy(q, qd, &mut ws).total(),
+        });
+        states.push(x.to_vec());
+        ControlFlow::Continue(())
+    };
+    let report = integrate_with(
+        &system,
+        method,
+        &x0,
+        &opts.output_times(),
+        &opts.solver,
+        observer,
+    )
+    .map_err(SimError::Integrate)?;
+    let energy = energy_drift(model, &samples, &states);
+    Ok(SimResult {
+        method,
+        samples,
+        states,
+        stats: report.stats,
+        status: report.status,
+        energy,
+    })
+}
+
+fn energy_drift(model: &ArmModel, samples: &[Sample], states: &[Vec<f64>]) -> EnergyDrift {
+    let n = model.dof();
+    let mut ws = model.dynamics.workspace();
+    let e0 = samples.first().map_or(0.0, |s| s.energy);
+    let mut scale = e0.abs().max(1e-12);
+    for x in states {
+        scale = scale.max(model.dynamics.energy(&x[..n], &x[n..], &mut ws).kinetic);
+    }
+    let dev = samples
+        .iter()
+        .fold(0.0_f64, |a, s| a.max((s.energy - e0).abs()));
+    EnergyDrift {
+        initial: e0,
+        last: samples.last().map_or(e0, |s| s.energy),
+        max_relative_deviation: dev / scale,
+    }
+}
