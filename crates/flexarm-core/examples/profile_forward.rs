@@ -15,7 +15,7 @@ fn main() {
     let mut ws = m.dynamics.workspace();
     let mut qdd = vec![0.0; n];
     let mut s = 0.0;
-    for _ in 0..200_000 {
+    for _ in 0..20_000 {
         m.dynamics
             .forward(&q, &qd, [1.0, 0.5], &mut ws, &mut qdd)
             .unwrap();

@@ -5,6 +5,9 @@
 //! the joints are locked, so the model's linearized frequencies must equal the
 //! exact cantilever-with-tip-body frequencies, computed here independently.
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
 use flexarm_core::modes::ModeFamily;

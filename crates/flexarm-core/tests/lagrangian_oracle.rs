@@ -8,6 +8,9 @@
 //! numbers. The production path (velocity Jacobians and Euler's equations)
 //! must agree to round-off.
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 use flexarm_core::model::dynamics::Dynamics;
 use flexarm_core::model::inertia::{ElasticData, MassData, MAX_DOF};
 use flexarm_core::model::kinematics::{Geometry, MAX_OBJECTS};

@@ -3,6 +3,9 @@
 //! instantaneous power balance, and independence of the modal normalization
 //! and quadrature order.
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::mass_bias::Terms;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
@@ -185,11 +188,11 @@ fn power_balance_holds_at_random_states() {
             let power = tau[0] * qd[0] + tau[1] * qd[1] - dissipation;
             // Scale: the largest single power flow (kinetic, strain or gravity rate).
             let mut scale = 1.0 + power.abs() + dissipation;
-            for i in 0..n {
+            for (i, v) in qd.iter().enumerate() {
                 let mq: f64 = (0..n).map(|k| ws.terms.mass[(i, k)] * qdd[k]).sum();
                 scale = scale
-                    .max((qd[i] * mq).abs())
-                    .max((qd[i] * ws.terms.elastic[i]).abs());
+                    .max((v * mq).abs())
+                    .max((v * ws.terms.elastic[i]).abs());
             }
             worst = worst.max((de_dt - power).abs() / scale);
         }

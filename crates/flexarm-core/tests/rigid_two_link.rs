@@ -2,6 +2,9 @@
 //! uniform rods with a hub mass at the elbow, a tip mass and rotor inertias,
 //! written here in closed form (independent of flexarm's kinematics).
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 use flexarm_core::model::dynamics::Dynamics;
 use flexarm_core::model::inertia::{ElasticData, MassData, MAX_DOF};
 use flexarm_core::model::kinematics::Geometry;

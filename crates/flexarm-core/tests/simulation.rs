@@ -2,6 +2,9 @@
 //! agreement and convergence of the methods, pinned solver statistics and
 //! structural damping.
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use common::{textbook_accel, Arm};

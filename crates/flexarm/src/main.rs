@@ -1,19 +1,41 @@
 //! The `flexarm` command line.
 //!
-//! `flexarm` with no arguments runs the built-in default job; subcommands
-//! report on a model (`modes`). See `flexarm --help`.
+//! `flexarm` with no arguments runs the built-in default job (the thesis arm, TFTFEL,
+//! released at rest from 15 / 15 deg in static equilibrium, 2 s, into
+//! `flexarm-out/default`); subcommands simulate (`run`) or report on a model (`modes`).
+//! See `flexarm --help`.
 
 mod error;
 mod model_args;
 mod modes_cmd;
+mod output;
+mod run_cmd;
+mod sim_args;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use error::CliError;
 use model_args::ModelArgs;
+use sim_args::SimArgs;
+
+/// Output folder of `flexarm run` without `--out`.
+const RUN_OUT: &str = "flexarm-out/run";
+/// Output folder of the default job (`flexarm` with no arguments).
+const DEFAULT_OUT: &str = "flexarm-out/default";
 
 /// Simulator of two-link robot arms with elastic links (Hinds 1988).
+///
+/// Without a subcommand, runs the default job: thesis preset, TFTFEL, 1 mode per field,
+/// 1 kg eccentric payload, released at rest from 15 / 15 deg in static equilibrium,
+/// 2 s with output every 0.002 s, method auto, written to flexarm-out/default.
 #[derive(Parser, Debug)]
-#[command(version, about, long_about = None)]
+#[command(
+    version,
+    about,
+    long_about = None,
+    after_help = "Without a command, runs the default job: thesis preset, TFTFEL, 1 mode per field, \
+1 kg eccentric payload, released at rest from 15 / 15 deg in static equilibrium, 2 s, \
+output every 0.002 s, method auto, written to flexarm-out/default."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -21,6 +43,15 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Simulate the arm and write timeseries.csv and summary.json into an output folder.
+    ///
+    /// Example: flexarm run --model ttfel --end-time 1 --torque-table tau.csv --out runs/a
+    Run {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        sim: SimArgs,
+    },
     /// Section properties, tip bodies, mode eigenvalues and natural frequencies.
     ///
     /// Example: flexarm modes --preset thesis --model tftfel --bending-modes 2 --json
@@ -49,10 +80,12 @@ fn modes(model: &ModelArgs, json: bool) -> Result<(), CliError> {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Some(Command::Run { model, sim }) => run_cmd::run(model, sim, RUN_OUT),
         Some(Command::Modes { model, json }) => modes(model, *json),
         None => {
-            let defaults = ModelArgs::parse_default();
-            modes(&defaults, false)
+            let model = defaults::<ModelArgs>();
+            let sim = defaults::<SimArgs>();
+            run_cmd::run(&model, &sim, DEFAULT_OUT)
         }
     };
     if let Err(e) = result {
@@ -61,14 +94,12 @@ fn main() {
     }
 }
 
-impl ModelArgs {
-    /// The default model options (as if no flag were given).
-    fn parse_default() -> Self {
-        #[derive(Parser)]
-        struct Wrap {
-            #[command(flatten)]
-            m: ModelArgs,
-        }
-        Wrap::parse_from(["flexarm"]).m
+/// Options at their defaults (as if no flag were given).
+fn defaults<T: Args>() -> T {
+    #[derive(Parser)]
+    struct Wrap<U: Args> {
+        #[command(flatten)]
+        inner: U,
     }
+    Wrap::<T>::parse_from(["flexarm"]).inner
 }

@@ -27,16 +27,16 @@ pub struct ModelArgs {
     #[arg(long, default_value = "clamped-loaded")]
     pub family: String,
     /// Payload mass (kg); default: the preset's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub payload_mass: Option<f64>,
     /// Put the payload CG at the end-effector origin (no eccentricity).
     #[arg(long)]
     pub centred: bool,
     /// Structural damping ratio of the elastic coordinates (dimensionless).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub damping_ratio: f64,
     /// Initial joint angles theta1, theta2 (degrees).
-    #[arg(long, num_args = 2, default_values_t = [15.0, 15.0], value_names = ["THETA1_DEG", "THETA2_DEG"])]
+    #[arg(long, num_args = 2, allow_negative_numbers = true, default_values_t = [15.0, 15.0], value_names = ["THETA1_DEG", "THETA2_DEG"])]
     pub joints_deg: Vec<f64>,
 }
 
@@ -68,6 +68,29 @@ impl ModelArgs {
                 )));
             }
             params.payload = params.payload.with_mass(m);
+        }
+        for (flag, n) in [
+            ("--bending-modes", self.bending_modes),
+            ("--torsion-modes", self.torsion_modes),
+        ] {
+            if !(1..=flexarm_core::model::spec::MAX_MODES).contains(&n) {
+                return Err(CliError::input(format!(
+                    "{flag} = {n}: must be an integer from 1 to {}",
+                    flexarm_core::model::spec::MAX_MODES
+                )));
+            }
+        }
+        if !(self.damping_ratio.is_finite() && self.damping_ratio >= 0.0) {
+            return Err(CliError::input(format!(
+                "--damping-ratio = {}: must be a finite number >= 0 (dimensionless)",
+                self.damping_ratio
+            )));
+        }
+        if self.joints_deg.len() != 2 || self.joints_deg.iter().any(|a| !a.is_finite()) {
+            return Err(CliError::input(format!(
+                "--joints-deg = {:?}: must be two finite angles (deg)",
+                self.joints_deg
+            )));
         }
         if self.centred {
             params.payload = params.payload.centred();

@@ -212,7 +212,7 @@ impl ArmModel {
         let [b0, b1]: [BendingModes; 2] = bending.try_into().expect("two links");
         let [t0, t1]: [TorsionModes; 2] = torsion.try_into().expect("two links");
         Ok(Self {
-            params: params.clone(),
+            params: *params,
             spec: spec.clone(),
             initial_joints: joints,
             dynamics,

@@ -11,7 +11,7 @@ use num_dual::Dual64;
 
 use super::inertia::{ElasticData, MassData};
 use super::kinematics::Geometry;
-use super::mass_bias::{evaluate, evaluate_rate_derivative, Terms};
+use super::mass_bias::{evaluate, evaluate_forces, Terms};
 use super::scalar::Real;
 
 /// The equations of motion `M(q) qddot + h(q, qdot) = Q` of one model.
@@ -237,16 +237,7 @@ impl Dynamics {
             if dir < n {
                 evaluate(g, md, ed, self.gravity, &qs, &qds, &mut ws.dual);
             } else {
-                evaluate_rate_derivative(
-                    g,
-                    md,
-                    ed,
-                    self.gravity,
-                    &qs,
-                    &qds,
-                    &ws.terms,
-                    &mut ws.dual,
-                );
+                evaluate_forces(g, md, ed, self.gravity, &qs, &qds, &mut ws.dual);
             }
             ws.q_dual = qs;
             ws.qd_dual = qds;

@@ -19,7 +19,7 @@
 //! Lagrangian and the textbook rigid two-link equations.
 
 use nalgebra::{DMatrix, DVector, Vector3};
-use num_dual::{Dual, Dual2};
+use num_dual::Dual2;
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::PoseTangent;
@@ -28,6 +28,9 @@ use super::kinematics::{
 };
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES;
+
+/// Selects one point's vector from a pose tangent.
+type PointOf<S> = fn(&PoseTangent<S>) -> Vector3<S>;
 
 /// Scratch space and results of one evaluation; allocated once per model and size.
 #[derive(Clone, Debug)]
@@ -44,7 +47,6 @@ pub struct Terms<S: Real> {
     pub damping: DVector<S>,
     cols: Vec<PoseTangent<S>>,
     weighted: Vec<[Vector3<S>; MAX_OBJECTS]>,
-    buf1: Vec<Dual<S>>,
     buf2: Vec<Dual2<S>>,
 }
 
@@ -60,7 +62,6 @@ impl<S: Real> Terms<S> {
             damping: DVector::from_element(n, z),
             cols: vec![PoseTangent::zero(); n],
             weighted: vec![[Vector3::zeros(); MAX_OBJECTS]; n],
-            buf1: vec![Dual::new(z, z); n],
             buf2: vec![Dual2::new(z, z, z); n],
         }
     }
@@ -88,41 +89,21 @@ pub fn evaluate<S: Real>(
     qd: &[S],
     t: &mut Terms<S>,
 ) {
-    let trig = geo.angles(q).map(|a| a.sin_cos());
-    for j in 0..t.dof() {
-        t.cols[j] = geo.pose_column(q, &trig, j, &mut t.buf1);
-    }
-    assemble(geo, md, ed, gravity, q, qd, &trig, t, true);
+    assemble(geo, md, ed, gravity, q, qd, t, true);
 }
 
-/// Like [`evaluate`] for a qdot-direction derivative: the pose Jacobian depends on q
-/// only, so the f64 columns from an earlier evaluation at the same q are reused
-/// (lifted to the dual type), and the mass matrix (independent of qdot) is skipped.
-#[allow(clippy::too_many_arguments)]
-pub fn evaluate_rate_derivative<S: Real>(
+/// Like [`evaluate`] without the mass matrix (for derivatives along qdot, which
+/// leave M unchanged): only the forces are accumulated.
+pub fn evaluate_forces<S: Real>(
     geo: &Geometry,
     md: &MassData,
     ed: &ElasticData,
     gravity: f64,
     q: &[S],
     qd: &[S],
-    columns: &Terms<f64>,
     t: &mut Terms<S>,
 ) {
-    let trig = geo.angles(q).map(|a| a.sin_cos());
-    let lift = |v: &Vector3<f64>| v.map(S::from);
-    for (dst, src) in t.cols.iter_mut().zip(&columns.cols) {
-        for l in 0..2 {
-            for a in 0..MAX_OBJECTS {
-                dst.objects[l][a] = lift(&src.objects[l][a]);
-            }
-        }
-        for f in 0..4 {
-            dst.omega[f] = lift(&src.omega[f]);
-        }
-        dst.payload = lift(&src.payload);
-    }
-    assemble(geo, md, ed, gravity, q, qd, &trig, t, false);
+    assemble(geo, md, ed, gravity, q, qd, t, false);
 }
 
 /// Accumulates M (when `with_mass`) and the forces from the columns in `t.cols`.
@@ -134,12 +115,13 @@ fn assemble<S: Real>(
     gravity: f64,
     q: &[S],
     qd: &[S],
-    trig: &[(S, S); 6],
     t: &mut Terms<S>,
     with_mass: bool,
 ) {
     let n = t.dof();
-    let rates = geo.pose_rates(q, qd, trig, &mut t.buf2);
+    let trig = geo.angles(q).map(|a| a.sin_cos());
+    let rates = geo.pose_rates(q, qd, &trig, &mut t.buf2);
+    geo.pose_columns(&rates.pose, &mut t.cols);
     t.mass.fill(S::zero());
     t.coriolis.fill(S::zero());
     t.gravity.fill(S::zero());
@@ -182,7 +164,7 @@ fn assemble<S: Real>(
     }
 
     // Point masses: housing at p1 (= origin of link 2) and payload CG.
-    let points: [(f64, fn(&PoseTangent<S>) -> Vector3<S>); 2] = [
+    let points: [(f64, PointOf<S>); 2] = [
         (md.housing_mass, |p| p.objects[1][0]),
         (md.payload_mass, |p| p.payload),
     ];
@@ -239,22 +221,17 @@ fn assemble<S: Real>(
             spin += *ub * gt[0][b];
         }
         let gyro = w.cross(&Vector3::y()); // Omega x e_y
-        let col = |j: usize, cols: &[PoseTangent<S>]| {
-            let mut uj = [S::zero(); MAX_MODES + 1];
-            uj[0] = cols[j].omega[f].y;
-            for k in 0..nt {
-                if lay.twist(l, k) == j {
-                    uj[1 + k] = S::one();
-                }
-            }
-            uj
-        };
+                                           // U_a,j = du_a/dqdot_j: [Omega_j,y, 1 if j is this link's k-th twist coordinate].
+        let first = lay.twist(l, 0);
+        let twist_of = |j: usize| (first..first + nt).contains(&j).then(|| j - first);
         for j in 0..n {
-            let uj = col(j, &t.cols);
             let mut vj = [S::zero(); MAX_MODES + 1];
+            let wy = t.cols[j].omega[f].y;
+            let tj = twist_of(j);
             for a in 0..=nt {
-                for b in 0..=nt {
-                    vj[a] += uj[b] * gt[a][b];
+                vj[a] = wy * gt[a][0];
+                if let Some(k) = tj {
+                    vj[a] += c::<S>(gt[a][1 + k]);
                 }
             }
             t.coriolis[j] += vj[0] * rates.bias.omega[f].y + t.cols[j].omega[f].dot(&gyro) * spin;
@@ -262,10 +239,9 @@ fn assemble<S: Real>(
                 continue;
             }
             for k in 0..=j {
-                let uk = col(k, &t.cols);
-                let mut m = S::zero();
-                for a in 0..=nt {
-                    m += vj[a] * uk[a];
+                let mut m = vj[0] * t.cols[k].omega[f].y;
+                if let Some(kk) = twist_of(k) {
+                    m += vj[1 + kk];
                 }
                 t.mass[(j, k)] += m;
             }

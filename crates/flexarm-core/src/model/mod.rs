@@ -1,6 +1,7 @@
 //! The general elastic two-link arm: kinematics, energies, equations of motion.
 pub mod arm;
 pub mod dynamics;
+pub mod geometric_jacobian;
 pub mod inertia;
 pub mod jacobians;
 pub mod kinematics;

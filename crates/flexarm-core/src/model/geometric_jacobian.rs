@@ -1,0 +1,133 @@
+//! The pose Jacobian from the chain's rotation axes (exact, no dual numbers).
+//!
+//! The chain is six elementary rotations with angles
+//! `alpha = [theta1, zeta1, eta1(l1), theta2, zeta2, eta2(l2)]` (all linear in q)
+//! about the local axes x, x, y, x, x, y. Rotation k turns everything after it
+//! about the spatial axis `s_k` through the pivot `c_k`:
+//! `s = [e_X, R1 e_x, Rt1 e_y, R2 e_x, R2 e_x, R3 e_y]`, pivots `[0, p1, p1, p1, p2, p2]`.
+//! So along alpha_k a carried point P moves by `s_k x (P - c_k)`, a carried vector v
+//! by `s_k x v`, and a frame F gains the body-frame angular rate `F^T s_k`. The bending
+//! coordinates d_ik also translate what follows: h_ik by `R_i e_z` and the link tip by
+//! `phi_ik(l_i) R_i e_z`. Column j of the Jacobian sums these with the weights
+//! `d alpha_k / d q_j`. `jacobians.rs` computes the same columns by dual numbers; a
+//! unit test checks that the two agree.
+
+use nalgebra::Vector3;
+
+use super::jacobians::PoseTangent;
+use super::kinematics::{Geometry, Pose, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
+use super::scalar::{c, Real};
+
+impl Geometry {
+    /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j.
+    pub fn pose_columns<S: Real>(&self, pose: &Pose<S>, cols: &mut [PoseTangent<S>]) {
+        let [r1, rt1, r2, r3] = &pose.frames;
+        let [p1, p2] = pose.tips;
+        let axes: [Vector3<S>; 6] = [
+            Vector3::x(),
+            r1.column(0).into_owned(),
+            rt1.column(1).into_owned(),
+            r2.column(0).into_owned(),
+            r2.column(0).into_owned(),
+            r3.column(1).into_owned(),
+        ];
+        let pivots = [Vector3::zeros(), p1, p1, p1, p2, p2];
+        let frame_depth = [
+            (FRAME_LINK1, 1),
+            (FRAME_HOUSING, 3),
+            (FRAME_LINK2, 4),
+            (FRAME_PAYLOAD, 6),
+        ];
+        let lay = &self.layout;
+        let (ez1, ez2) = (r1.column(2).into_owned(), r2.column(2).into_owned());
+        for (j, col) in cols.iter_mut().enumerate() {
+            let da = self.angle_gradient(j);
+            // Spatial angular velocity of everything after rotation k, per unit q_j.
+            let mut w = [Vector3::zeros(); 7];
+            for k in 0..6 {
+                w[k + 1] = w[k] + axes[k] * c::<S>(da[k]);
+            }
+            // Linear velocity of the pivot-free part: sum_k da_k s_k x (P - c_k) = w x P - sum da_k s_k x c_k.
+            let mut moment = [Vector3::zeros(); 7];
+            for k in 0..6 {
+                moment[k + 1] = moment[k] + (axes[k] * c::<S>(da[k])).cross(&pivots[k]);
+            }
+            let point = |depth: usize, p: &Vector3<S>| w[depth].cross(p) - moment[depth];
+            *col = PoseTangent::zero();
+            // Translations by the bending coordinates.
+            let mut shift1 = Vector3::zeros();
+            for k in 0..lay.bending[0] {
+                if lay.bend(0, k) == j {
+                    col.objects[0][2 + k] = ez1;
+                    shift1 = ez1 * c::<S>(self.bend_tip[0][k]);
+                }
+            }
+            let mut shift2 = Vector3::zeros();
+            for k in 0..lay.bending[1] {
+                if lay.bend(1, k) == j {
+                    col.objects[1][2 + k] = ez2;
+                    shift2 = ez2 * c::<S>(self.bend_tip[1][k]);
+                }
+            }
+            // Link 1: carried by rotation 0 only.
+            col.objects[0][1] = w[1].cross(&pose.objects[0][1]);
+            for k in 0..lay.bending[0] {
+                col.objects[0][2 + k] += w[1].cross(&pose.objects[0][2 + k]);
+            }
+            // Link 2: its origin is p1; its vectors are carried by rotations 0..3.
+            col.objects[1][0] = point(1, &p1) + shift1;
+            col.objects[1][1] = w[4].cross(&pose.objects[1][1]);
+            for k in 0..lay.bending[1] {
+                col.objects[1][2 + k] += w[4].cross(&pose.objects[1][2 + k]);
+            }
+            col.payload = point(6, &pose.payload) + shift1 + shift2;
+            for (f, depth) in frame_depth {
+                col.omega[f] = pose.frames[f].transpose() * w[depth];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::arm::ArmModel;
+    use crate::model::spec::{ModelKind, ModelSpec};
+    use crate::params::presets;
+
+    #[test]
+    fn geometric_columns_equal_dual_number_columns() {
+        for kind in ModelKind::ALL {
+            let spec = ModelSpec::new(kind).with_modes(2);
+            let m = ArmModel::new(&presets::thesis(), &spec, [0.3, -0.4]).unwrap();
+            let g = &m.dynamics.geometry;
+            let n = m.dof();
+            let q: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i < 2 {
+                        0.7 - 1.3 * i as f64
+                    } else {
+                        0.02 * (i as f64 - 4.0)
+                    }
+                })
+                .collect();
+            let pose = g.pose(&q);
+            let trig = g.angles(&q).map(|a| a.sin_cos());
+            let mut cols = vec![super::PoseTangent::zero(); n];
+            g.pose_columns(&pose, &mut cols);
+            let mut buf = vec![num_dual::Dual64::from(0.0); n];
+            for (j, col) in cols.iter().enumerate() {
+                let ad = g.pose_column(&q, &trig, j, &mut buf);
+                let mut worst = (ad.payload - col.payload).norm();
+                for l in 0..2 {
+                    for a in 0..2 + g.layout.bending[l] {
+                        worst = worst.max((ad.objects[l][a] - col.objects[l][a]).norm());
+                    }
+                }
+                for f in 0..4 {
+                    worst = worst.max((ad.omega[f] - col.omega[f]).norm());
+                }
+                assert!(worst < 1e-13, "{kind} column {j}: {worst:e}");
+            }
+        }
+    }
+}
