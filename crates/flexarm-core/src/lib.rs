@@ -1,4 +1,50 @@
-//! flexarm-core (architecture tour written once the pieces land).
+//! # flexarm-core
+//!
+//! The library behind `flexarm`: two-link robot arms whose links bend and
+//! twist (Hinds 1988, *Simulation of a two link robot manipulator with elastic
+//! members*), with equations of motion derived exactly from the Lagrangian.
+//! The crate does no file I/O.
+//!
+//! ## A tour
+//!
+//! * [`params`]: the physical arm (links: length, material, cross-section;
+//!   payload, joint-2 housing, motors) with validation that names the key, and
+//!   the thesis presets ([`params::presets`]).
+//! * [`modes`]: assumed-mode shapes of the cantilever, clamped-free or carrying
+//!   its tip body, their eigenvalues (bracketed root finding) and the modal
+//!   integrals (Gauss-Legendre).
+//! * [`model`]: the general model. [`model::spec`] says which fields are on
+//!   (the thesis's RR, TT, TTEL, TTFEL and TFTFEL are presets), [`model::arm`]
+//!   builds an immutable [`model::arm::ArmModel`] once, [`model::kinematics`]
+//!   is the exact kinematics, [`model::geometric_jacobian`] and
+//!   [`model::jacobians`] its derivatives, [`model::mass_bias`] the mass
+//!   matrix and bias forces from the energies, [`model::dynamics`] forward
+//!   dynamics, energy and the state Jacobian, [`model::linearize`] the
+//!   locked-joint modal analysis and [`model::observe`] the physical outputs.
+//!   Everything that touches the physics is generic over the scalar
+//!   ([`model::scalar::Real`]), so dual numbers give exact derivatives.
+//! * [`integrate`]: stiff (BDF, ESDIRK34, TR-BDF2) and explicit (Tsit45)
+//!   integrators from diffsol behind a small [`integrate::OdeSystem`] trait,
+//!   with dense output, statistics and failure reporting.
+//! * [`sim`]: [`sim::simulate`] composes dynamics, a [`sim::Controller`], an
+//!   integrator and an observer into a run of [`sim::Sample`]s.
+//!
+//! Units are SI throughout (m, kg, s, rad, N, N m); the model is documented in
+//! `docs/model.md`.
+//!
+//! ```
+//! use flexarm_core::model::arm::ArmModel;
+//! use flexarm_core::model::spec::{ModelKind, ModelSpec};
+//! use flexarm_core::params::presets;
+//! use flexarm_core::sim::{initial_state, simulate, InitialFlex, Passive, SimOptions};
+//!
+//! let model = ArmModel::new(&presets::thesis(), &ModelSpec::new(ModelKind::Rr), [0.0, 0.0]).unwrap();
+//! let init = initial_state(&model, &InitialFlex::Undeformed, [0.0; 2]).unwrap();
+//! let opts = SimOptions { end_time: 0.5, output_dt: 0.1, ..SimOptions::default() };
+//! let run = simulate(&model, &Passive, &init, &opts).unwrap();
+//! assert!(run.samples.last().unwrap().theta[0] < 0.0); // released from the horizontal, it falls
+//! ```
+
 // The numeric kernels index several parallel arrays with one loop variable,
 // mirroring the sums in the equations; iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
