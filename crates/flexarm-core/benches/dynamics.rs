@@ -18,9 +18,10 @@ fn state(m: &ArmModel) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
-fn bench(c: &mut Criterion) {
+/// Every model with 1 and 3 modes per field (RR has no modes to vary).
+fn models() -> Vec<(String, ArmModel)> {
     let p = presets::thesis();
-    let mut fwd = c.benchmark_group("forward_dynamics");
+    let mut v = Vec::new();
     for kind in ModelKind::ALL {
         for modes in [1, 3] {
             if kind == ModelKind::Rr && modes == 3 {
@@ -28,38 +29,40 @@ fn bench(c: &mut Criterion) {
             }
             let m =
                 ArmModel::new(&p, &ModelSpec::new(kind).with_modes(modes), [0.26, 0.26]).unwrap();
-            let (q, qd) = state(&m);
-            let mut ws = m.dynamics.workspace();
-            let mut qdd = vec![0.0; m.dof()];
-            fwd.bench_function(BenchmarkId::new(kind.name(), modes), |b| {
-                b.iter(|| {
-                    m.dynamics
-                        .forward(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut qdd)
-                        .unwrap()
-                })
-            });
+            v.push((format!("{}/{modes}", kind.name()), m));
         }
+    }
+    v
+}
+
+fn bench(c: &mut Criterion) {
+    let models = models();
+    let mut fwd = c.benchmark_group("forward_dynamics");
+    for (name, m) in &models {
+        let (q, qd) = state(m);
+        let mut ws = m.dynamics.workspace();
+        let mut qdd = vec![0.0; m.dof()];
+        fwd.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                m.dynamics
+                    .forward(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut qdd)
+                    .unwrap()
+            })
+        });
     }
     fwd.finish();
     let mut jac = c.benchmark_group("state_jacobian");
-    for kind in ModelKind::ALL {
-        for modes in [1, 3] {
-            if kind == ModelKind::Rr && modes == 3 {
-                continue;
-            }
-            let m =
-                ArmModel::new(&p, &ModelSpec::new(kind).with_modes(modes), [0.26, 0.26]).unwrap();
-            let (q, qd) = state(&m);
-            let mut ws = m.dynamics.workspace();
-            let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
-            jac.bench_function(BenchmarkId::new(kind.name(), modes), |b| {
-                b.iter(|| {
-                    m.dynamics
-                        .state_jacobian(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut j)
-                        .unwrap()
-                })
-            });
-        }
+    for (name, m) in &models {
+        let (q, qd) = state(m);
+        let mut ws = m.dynamics.workspace();
+        let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
+        jac.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                m.dynamics
+                    .state_jacobian(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut j)
+                    .unwrap()
+            })
+        });
     }
     jac.finish();
 }

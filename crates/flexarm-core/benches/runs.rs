@@ -15,8 +15,16 @@ use flexarm_core::sim::{initial_state, simulate, InitialFlex, MethodChoice, Pass
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("run");
     g.sample_size(10);
-    for (name, joints) in [("fall_horizontal", [0.0, 0.0]), ("release_15_15", [0.2618, 0.2618])] {
-        let model = ArmModel::new(&presets::thesis(), &ModelSpec::new(ModelKind::Tftfel), joints).unwrap();
+    for (name, joints) in [
+        ("fall_horizontal", [0.0, 0.0]),
+        ("release_15_15", [0.2618, 0.2618]),
+    ] {
+        let model = ArmModel::new(
+            &presets::thesis(),
+            &ModelSpec::new(ModelKind::Tftfel),
+            joints,
+        )
+        .unwrap();
         let init = initial_state(&model, &InitialFlex::Static, [0.0; 2]).unwrap();
         let choices = [
             MethodChoice::Auto,
@@ -37,8 +45,14 @@ fn bench(c: &mut Criterion) {
                 MethodChoice::Auto => format!("auto({})", r.method),
                 MethodChoice::Fixed(m) => m.to_string(),
             };
-            println!("{name} {label}: {} wall {:.1} ms", r.stats.counts_line(), r.stats.wall_time_s * 1e3);
-            g.bench_function(BenchmarkId::new(name, &label), |b| b.iter(|| simulate(&model, &Passive, &init, &opts).unwrap()));
+            println!(
+                "{name} {label}: {} wall {:.1} ms",
+                r.stats.counts_line(),
+                r.stats.wall_time_s * 1e3
+            );
+            g.bench_function(BenchmarkId::new(name, &label), |b| {
+                b.iter(|| simulate(&model, &Passive, &init, &opts).unwrap())
+            });
         }
     }
     g.finish();

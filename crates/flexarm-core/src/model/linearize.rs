@@ -6,7 +6,7 @@
 //! the potential energy (strain energy plus gravity), taken by AD. The natural
 //! frequencies solve `K_ee v = omega^2 M_ee v`.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use num_dual::Dual64;
 
 use super::dynamics::{Dynamics, DynamicsError};
@@ -27,24 +27,36 @@ pub struct LockedLinearization {
 }
 
 impl Dynamics {
-    /// Linearizes about the configuration `q` (elastic coordinates included) at rest.
-    pub fn linearize_locked(&self, q: &[f64]) -> Result<LockedLinearization, DynamicsError> {
+    /// Elastic rows of the potential's gradient (gravity + strain, SI) and its Hessian
+    /// with respect to the elastic coordinates, at q, by dual numbers.
+    pub fn elastic_potential_derivatives(&self, q: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
         let n = self.dof();
         let ne = n - 2;
         let mut terms = Terms::<Dual64>::new(n);
         let qd = vec![Dual64::from(0.0); n];
-        let mut mass = DMatrix::zeros(ne, ne);
-        let mut stiffness = DMatrix::zeros(ne, ne);
+        let mut grad = DVector::zeros(ne);
+        let mut hess = DMatrix::zeros(ne, ne);
         for j in 0..ne {
             let qs: Vec<Dual64> = (0..n)
                 .map(|i| Dual64::new(q[i], if i == j + 2 { 1.0 } else { 0.0 }))
                 .collect();
             self.terms(&qs, &qd, &mut terms);
             for i in 0..ne {
-                stiffness[(i, j)] = terms.gravity[i + 2].eps + terms.elastic[i + 2].eps;
-                mass[(i, j)] = terms.mass[(i + 2, j + 2)].re;
+                hess[(i, j)] = terms.gravity[i + 2].eps + terms.elastic[i + 2].eps;
+                grad[i] = terms.gravity[i + 2].re + terms.elastic[i + 2].re;
             }
         }
+        (grad, hess)
+    }
+
+    /// Linearizes about the configuration `q` (elastic coordinates included) at rest.
+    pub fn linearize_locked(&self, q: &[f64]) -> Result<LockedLinearization, DynamicsError> {
+        let n = self.dof();
+        let ne = n - 2;
+        let (_, stiffness) = self.elastic_potential_derivatives(q);
+        let mut terms = Terms::<f64>::new(n);
+        self.terms(q, &vec![0.0; n], &mut terms);
+        let mass = terms.mass.view((2, 2), (ne, ne)).into_owned();
         let stiffness = (&stiffness + stiffness.transpose()) * 0.5;
         if ne == 0 {
             return Ok(LockedLinearization {

@@ -1,10 +1,6 @@
 //! Initial states: undeformed, static equilibrium under gravity, or explicit.
 
-use nalgebra::{DMatrix, DVector};
-use num_dual::Dual64;
-
 use crate::model::arm::ArmModel;
-use crate::model::mass_bias::Terms;
 
 /// How the elastic coordinates start.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,31 +103,14 @@ fn static_equilibrium(model: &ArmModel, q: &mut [f64]) -> Result<(f64, usize), I
     if ne == 0 {
         return Ok((0.0, 0));
     }
-    let mut terms = Terms::<Dual64>::new(n);
-    let zero = vec![Dual64::from(0.0); n];
-    let mut hess = DMatrix::zeros(ne, ne);
-    let mut grad = DVector::zeros(ne);
     let mut norm = f64::INFINITY;
     for it in 0..30 {
-        for j in 0..ne {
-            let qs: Vec<Dual64> = (0..n)
-                .map(|i| Dual64::new(q[i], if i == j + 2 { 1.0 } else { 0.0 }))
-                .collect();
-            d.terms(&qs, &zero, &mut terms);
-            for i in 0..ne {
-                hess[(i, j)] = terms.gravity[i + 2].eps + terms.elastic[i + 2].eps;
-                grad[i] = terms.gravity[i + 2].re + terms.elastic[i + 2].re;
-            }
-        }
+        let (grad, hess) = d.elastic_potential_derivatives(q);
         norm = grad.norm();
         if norm < 1e-13 * (1.0 + hess.amax()) || it == 29 {
             return Ok((norm, it));
         }
-        let step = hess
-            .clone()
-            .lu()
-            .solve(&grad)
-            .ok_or(InitialError::Singular)?;
+        let step = hess.lu().solve(&grad).ok_or(InitialError::Singular)?;
         for i in 0..ne {
             q[i + 2] -= step[i];
         }
