@@ -14,7 +14,8 @@ struct Scratch {
     ws: Workspace,
     dtau: [Vec<f64>; 2],
     col: Vec<f64>,
-    failure: Option<String>,
+    /// The latest right-hand-side failure (time, reason); cleared at every accepted step.
+    failure: Option<(f64, String)>,
 }
 
 /// The closed (or open) loop: dynamics plus a controller.
@@ -41,6 +42,14 @@ impl<'a, C: Controller + ?Sized> ArmSystem<'a, C> {
     }
 }
 
+impl<C: Controller + ?Sized> ArmSystem<'_, C> {
+    /// The last failure of the equations of motion since the last accepted step:
+    /// time (s) of the evaluation and the reason.
+    pub fn last_failure(&self) -> Option<(f64, String)> {
+        self.scratch.borrow().failure.clone()
+    }
+}
+
 impl<C: Controller + ?Sized> OdeSystem for ArmSystem<'_, C> {
     fn dim(&self) -> usize {
         2 * self.dynamics.dof()
@@ -56,9 +65,7 @@ impl<C: Controller + ?Sized> OdeSystem for ArmSystem<'_, C> {
         match self.dynamics.forward(q, qd, tau, &mut s.ws, &mut qdd) {
             Ok(()) => dx[n..].copy_from_slice(&qdd[..n]),
             Err(e) => {
-                if s.failure.is_none() {
-                    s.failure = Some(format!("{e} at t = {t:.6} s"));
-                }
+                s.failure = Some((t, e.to_string()));
                 dx[n..].fill(f64::NAN);
             }
         }
@@ -91,10 +98,11 @@ impl<C: Controller + ?Sized> OdeSystem for ArmSystem<'_, C> {
         }
     }
 
+    /// A right-hand-side failure inside a step the solver then rejected is not a
+    /// failure of the run: the solver retries with a smaller step. So an accepted
+    /// step clears it; if the run does fail, [`ArmSystem::last_failure`] says why.
     fn check(&self, _t: f64, _x: &[f64]) -> Result<(), String> {
-        match self.scratch.borrow_mut().failure.take() {
-            Some(reason) => Err(reason),
-            None => Ok(()),
-        }
+        self.scratch.borrow_mut().failure = None;
+        Ok(())
     }
 }

@@ -212,12 +212,24 @@ pub fn simulate<C: Controller + ?Sized>(
     )
     .map_err(SimError::Integrate)?;
     let energy = energy_drift(model, &samples, &states);
+    let status = match report.status {
+        Status::Failed { time, reason } => match system.last_failure() {
+            Some((at, why)) => Status::Failed {
+                time,
+                reason: format!(
+                    "{reason} (the equations of motion failed at t = {at:.6} s: {why})"
+                ),
+            },
+            None => Status::Failed { time, reason },
+        },
+        other => other,
+    };
     Ok(SimResult {
         method,
         samples,
         states,
         stats: report.stats,
-        status: report.status,
+        status,
         energy,
     })
 }
