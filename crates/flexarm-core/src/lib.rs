@@ -49,8 +49,11 @@
 // mirroring the sums in the equations; iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod control;
 pub mod integrate;
+pub mod metrics;
 pub mod model;
 pub mod modes;
 pub mod params;
 pub mod sim;
+pub mod trajectory;

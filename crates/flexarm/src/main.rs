@@ -5,14 +5,20 @@
 //! `flexarm-out/default`); subcommands simulate (`run`) or report on a model (`modes`).
 //! See `flexarm --help`.
 
+mod control_args;
 mod error;
+mod metrics_report;
 mod model_args;
 mod modes_cmd;
 mod output;
+mod plot;
+mod plots_out;
 mod run_cmd;
+mod run_summary;
 mod sim_args;
 
 use clap::{Args, Parser, Subcommand};
+use control_args::ControlArgs;
 use error::CliError;
 use model_args::ModelArgs;
 use sim_args::SimArgs;
@@ -41,6 +47,8 @@ struct Cli {
     command: Option<Command>,
 }
 
+// Parsed once per process: the size difference between the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Simulate the arm and write timeseries.csv and summary.json into an output folder.
@@ -51,6 +59,8 @@ enum Command {
         model: ModelArgs,
         #[command(flatten)]
         sim: SimArgs,
+        #[command(flatten)]
+        control: ControlArgs,
     },
     /// Section properties, tip bodies, mode eigenvalues and natural frequencies.
     ///
@@ -80,12 +90,20 @@ fn modes(model: &ModelArgs, json: bool) -> Result<(), CliError> {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Some(Command::Run { model, sim }) => run_cmd::run(model, sim, RUN_OUT),
+        Some(Command::Run {
+            model,
+            sim,
+            control,
+        }) => run_cmd::run(model, sim, control, RUN_OUT),
         Some(Command::Modes { model, json }) => modes(model, *json),
         None => {
             let model = defaults::<ModelArgs>();
-            let sim = defaults::<SimArgs>();
-            run_cmd::run(&model, &sim, DEFAULT_OUT)
+            let mut sim = defaults::<SimArgs>();
+            sim.end_time = 4.0;
+            let mut control = defaults::<ControlArgs>();
+            control.controller = "ijc".into();
+            control.goal_deg = Some(vec![45.0, 45.0]);
+            run_cmd::run(&model, &sim, &control, DEFAULT_OUT)
         }
     };
     if let Err(e) = result {

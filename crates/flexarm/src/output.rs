@@ -88,6 +88,11 @@ impl OutputFolder {
         })
     }
 
+    /// The temporary folder the outputs are written into before [`commit`](Self::commit).
+    pub fn staging(&self) -> &Path {
+        &self.tmp
+    }
+
     /// The final folder.
     pub fn target(&self) -> &Path {
         &self.target

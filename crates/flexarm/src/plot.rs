@@ -23,6 +23,9 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
+/// Series with more points than this are drawn without point markers.
+const MAX_MARKED_POINTS: usize = 60;
+
 /// Font family name under which DejaVu Sans is registered.
 const FONT: &str = "sans-serif";
 
@@ -301,8 +304,12 @@ where
         } else {
             color.filled()
         };
-        ctx.draw_series(pts.iter().map(|p| Circle::new(*p, 5, marker)))
-            .map_err(err)?;
+        // Markers show the data points of sparse series (studies); dense time series
+        // are drawn as lines only.
+        if pts.len() <= MAX_MARKED_POINTS {
+            ctx.draw_series(pts.iter().map(|p| Circle::new(*p, 5, marker)))
+                .map_err(err)?;
+        }
     }
     ctx.configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)

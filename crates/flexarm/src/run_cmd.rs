@@ -3,237 +3,27 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use flexarm_core::integrate::{SolverStats, Status};
+use flexarm_core::integrate::Status;
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::sim::{
-    initial_state, simulate, InitialFlex, InitialState, MethodChoice, OpenLoop, Passive, Sample,
-    SimOptions, SimResult, TorqueTable,
+    initial_state, simulate, InitialFlex, InitialState, MethodChoice, Sample, SimOptions,
+    SimResult, TorqueTable,
 };
-use serde::Serialize;
 
+use crate::control_args::{Built, ControlArgs};
 use crate::error::CliError;
+use crate::metrics_report::metrics;
 use crate::model_args::ModelArgs;
 use crate::output::OutputFolder;
+use crate::plots_out::{write_plots, PLOTS};
+use crate::run_summary::*;
 use crate::sim_args::SimArgs;
 
 /// Name of the time-series file in the output folder.
 pub const TIMESERIES: &str = "timeseries.csv";
 /// Name of the summary file in the output folder.
 pub const SUMMARY: &str = "summary.json";
-
-/// The model of a run.
-#[derive(Serialize, Debug)]
-pub struct ModelSummary {
-    /// Model name: rr, tt, ttel, ttfel, tftfel.
-    pub kind: String,
-    /// Assumed modes per bending field that is on.
-    pub bending_modes: usize,
-    /// Assumed modes per torsion field that is on.
-    pub torsion_modes: usize,
-    /// Mode-shape family: clamped-free or clamped-loaded.
-    pub mode_family: String,
-    /// Structural damping ratio of the elastic coordinates (dimensionless).
-    pub damping_ratio: f64,
-    /// Number of generalized coordinates.
-    pub dof: usize,
-    /// Generalized coordinates in q order (joint angles in rad, deflections in m,
-    /// twists in rad, modal amplitudes in the shape's units).
-    pub coordinates: Vec<String>,
-}
-
-/// The payload at the end effector.
-#[derive(Serialize, Debug)]
-pub struct PayloadSummary {
-    /// Mass (kg).
-    pub mass_kg: f64,
-    /// Payload CG in the end-effector frame x3, y3, z3 (m).
-    pub offset_m: [f64; 3],
-    /// Whether `--centred` put the CG at the end-effector origin.
-    pub centred: bool,
-}
-
-/// The initial state.
-#[derive(Serialize, Debug)]
-pub struct InitialSummary {
-    /// `static` (equilibrium under gravity with the joints held) or `undeformed`.
-    pub flex: String,
-    /// Initial joint angle theta1 (deg).
-    pub theta1_deg: f64,
-    /// Initial joint angle theta2 (deg).
-    pub theta2_deg: f64,
-    /// Initial joint rates (rad/s): the arm is released at rest.
-    pub joint_rates_rad_s: [f64; 2],
-    /// Norm of the elastic generalized force left at the static equilibrium (SI);
-    /// null unless `flex` is `static`.
-    pub static_residual: Option<f64>,
-    /// Newton iterations of the static equilibrium; null unless `flex` is `static`.
-    pub static_newton_iterations: Option<usize>,
-    /// q at t = 0, in the order of `model.coordinates` (SI, rad).
-    pub q0: Vec<f64>,
-}
-
-/// What drives the joints.
-#[derive(Serialize, Debug)]
-pub struct ControllerSummary {
-    /// `none` (passive: gravity only) or `open-loop` (torque table).
-    pub kind: String,
-    /// The torque table file, as given; null without one.
-    pub torque_table: Option<String>,
-}
-
-/// The time grid.
-#[derive(Serialize, Debug)]
-pub struct SimulationSummary {
-    /// End time (s).
-    pub end_time_s: f64,
-    /// Output sample interval (s).
-    pub output_dt_s: f64,
-    /// Output samples requested (including t = 0 and the end time).
-    pub samples_requested: usize,
-    /// Output samples written to `timeseries.csv`.
-    pub samples_written: usize,
-}
-
-/// Integrator choice and tolerances.
-#[derive(Serialize, Debug)]
-pub struct SolverSummary {
-    /// Method as requested: auto, bdf, esdirk34, trbdf2, rk.
-    pub method_requested: String,
-    /// Method actually used (what `auto` resolved to).
-    pub method: String,
-    /// Relative tolerance (dimensionless).
-    pub rtol: f64,
-    /// Absolute tolerance (state units: rad, m, rad/s, m/s).
-    pub atol: f64,
-    /// Largest step size (s); null: unlimited.
-    pub max_step_s: Option<f64>,
-    /// Most accepted steps allowed.
-    pub max_steps: usize,
-}
-
-/// Work done by the integrator.
-#[derive(Serialize, Debug)]
-pub struct StatsSummary {
-    /// Accepted steps.
-    pub steps: usize,
-    /// Rejected step attempts (error-test plus Newton failures).
-    pub rejected_steps: usize,
-    /// Local-error test failures.
-    pub error_test_failures: usize,
-    /// Newton convergence failures.
-    pub nonlinear_failures: usize,
-    /// Newton iterations over all implicit stage solves.
-    pub newton_iterations: usize,
-    /// Right-hand-side evaluations.
-    pub rhs_evals: usize,
-    /// Jacobian evaluations.
-    pub jacobian_evals: usize,
-    /// LU factorisations of the Newton matrix.
-    pub lu_factorizations: usize,
-    /// Wall-clock time of the integration (s).
-    pub wall_time_s: f64,
-}
-
-impl From<&SolverStats> for StatsSummary {
-    fn from(s: &SolverStats) -> Self {
-        Self {
-            steps: s.steps,
-            rejected_steps: s.rejected_steps,
-            error_test_failures: s.error_test_failures,
-            nonlinear_failures: s.nonlinear_failures,
-            newton_iterations: s.newton_iterations,
-            rhs_evals: s.rhs_evals,
-            jacobian_evals: s.jacobian_evals,
-            lu_factorizations: s.lu_factorizations,
-            wall_time_s: s.wall_time_s,
-        }
-    }
-}
-
-/// Where a failed run stopped.
-#[derive(Serialize, Debug)]
-pub struct FailureSummary {
-    /// Solver time of the last accepted step (s).
-    pub time_s: f64,
-    /// Why the run stopped.
-    pub reason: String,
-}
-
-/// Total energy T + V.
-#[derive(Serialize, Debug)]
-pub struct EnergySummary {
-    /// At t = 0 (J).
-    #[serde(rename = "initial_J")]
-    pub initial_j: f64,
-    /// At the last sample written (J).
-    #[serde(rename = "final_J")]
-    pub final_j: f64,
-    /// True when no torques act and the damping ratio is 0 (energy should be conserved).
-    pub conservative: bool,
-}
-
-/// Energy drift of a conservative run.
-#[derive(Serialize, Debug)]
-pub struct DriftSummary {
-    /// At t = 0 (J).
-    #[serde(rename = "initial_J")]
-    pub initial_j: f64,
-    /// At the last sample written (J).
-    #[serde(rename = "final_J")]
-    pub final_j: f64,
-    /// `max |E(t) - E(0)| / scale` over the samples, scale = max(|E(0)|, largest kinetic
-    /// energy of the run, 1e-12 J) (dimensionless).
-    pub max_relative_deviation: f64,
-}
-
-/// One column of `timeseries.csv`.
-#[derive(Serialize, Debug)]
-pub struct Column {
-    /// Header name.
-    pub name: String,
-    /// SI unit (angles in rad).
-    pub unit: String,
-}
-
-/// Contents of `summary.json`.
-#[derive(Serialize, Debug)]
-pub struct RunSummary {
-    /// flexarm version.
-    pub flexarm_version: String,
-    /// The command line that made this run.
-    pub command_line: Vec<String>,
-    /// `complete` or `failed`.
-    pub status: String,
-    /// True when the run failed and the files hold only the samples computed until then.
-    pub partial: bool,
-    /// Where and why a failed run stopped; null when complete.
-    pub failure: Option<FailureSummary>,
-    /// Parameter preset: thesis or thesis-original.
-    pub preset: String,
-    /// The model.
-    pub model: ModelSummary,
-    /// The payload.
-    pub payload: PayloadSummary,
-    /// The initial state.
-    pub initial: InitialSummary,
-    /// What drives the joints.
-    pub controller: ControllerSummary,
-    /// The time grid.
-    pub simulation: SimulationSummary,
-    /// Integrator choice and tolerances.
-    pub solver: SolverSummary,
-    /// Integrator work counters.
-    pub stats: StatsSummary,
-    /// Energy at the start and the end.
-    pub energy: EnergySummary,
-    /// Energy drift, for conservative runs only (null otherwise).
-    pub energy_drift: Option<DriftSummary>,
-    /// Columns of `timeseries.csv`, in order.
-    pub columns: Vec<Column>,
-    /// Files in this folder.
-    pub files: Vec<String>,
-}
 
 /// Name of a mode family as the CLI spells it.
 pub fn family_name(f: ModeFamily) -> &'static str {
@@ -284,14 +74,24 @@ struct Prepared {
     flex: InitialFlex,
     init: InitialState,
     table: Option<TorqueTable>,
+    control: Built,
     out: PathBuf,
 }
 
-fn prepare(model: &ModelArgs, sim: &SimArgs, default_out: &str) -> Result<Prepared, CliError> {
+fn prepare(
+    model: &ModelArgs,
+    sim: &SimArgs,
+    ctl: &ControlArgs,
+    default_out: &str,
+) -> Result<Prepared, CliError> {
     let built = model.build()?;
-    let opts = sim.sim_options()?;
+    let mut opts = sim.sim_options()?;
     let flex = sim.initial_flex()?;
     let table = sim.torque_table.as_deref().map(read_table).transpose()?;
+    let control = ctl.build(&built, table.as_ref())?;
+    if let Some(period) = control.sample_period {
+        opts.solver.max_step = Some(opts.solver.max_step.map_or(period, |h| h.min(period)));
+    }
     let init = initial_state(&built, &flex, [0.0; 2])
         .map_err(|e| CliError::input(format!("--initial = {}: {e}", sim.initial)))?;
     let out = sim
@@ -304,13 +104,22 @@ fn prepare(model: &ModelArgs, sim: &SimArgs, default_out: &str) -> Result<Prepar
         flex,
         init,
         table,
+        control,
         out,
     })
 }
 
-fn summary(p: &Prepared, model_args: &ModelArgs, sim: &SimArgs, r: &SimResult) -> RunSummary {
+fn summary(
+    p: &Prepared,
+    model_args: &ModelArgs,
+    sim: &SimArgs,
+    ctl: &ControlArgs,
+    r: &SimResult,
+) -> RunSummary {
     let m = &p.model;
-    let conservative = p.table.is_none() && m.spec.damping_ratio == 0.0;
+    let conservative =
+        p.table.is_none() && p.control.reference.is_none() && m.spec.damping_ratio == 0.0;
+    let deg = |a: [f64; 2]| a.map(f64::to_degrees);
     let (status, failure) = match &r.status {
         Status::Complete => ("complete", None),
         Status::Failed { time, reason } => (
@@ -360,13 +169,19 @@ fn summary(p: &Prepared, model_args: &ModelArgs, sim: &SimArgs, r: &SimResult) -
             q0: p.init.q.clone(),
         },
         controller: ControllerSummary {
-            kind: if p.table.is_some() {
-                "open-loop"
-            } else {
-                "none"
-            }
-            .into(),
+            kind: p.control.controller.name().into(),
             torque_table: sim.torque_table.as_ref().map(|t| t.display().to_string()),
+            actuator: p.control.reference.as_ref().map(|_| ctl.actuator.clone()),
+            pole_rad_s: (p.control.reference.is_some() && ctl.kp.is_none()).then_some(ctl.pole),
+            kp: p.control.gains.map(|g| g.kp),
+            kv: p.control.gains.map(|g| g.kv),
+            sample_period_s: p.control.sample_period,
+            reference: p.control.reference.as_ref().map(|mv| MoveSummary {
+                profile: mv.profile.to_string(),
+                start_deg: deg(mv.start),
+                goal_deg: deg(mv.goal),
+                duration_s: mv.duration,
+            }),
         },
         simulation: SimulationSummary {
             end_time_s: p.opts.end_time,
@@ -404,7 +219,16 @@ fn summary(p: &Prepared, model_args: &ModelArgs, sim: &SimArgs, r: &SimResult) -
                 unit: u.into(),
             })
             .collect(),
-        files: vec![TIMESERIES.into(), SUMMARY.into()],
+        metrics: p
+            .control
+            .reference
+            .as_ref()
+            .and_then(|mv| metrics(&r.samples, mv)),
+        files: [TIMESERIES, SUMMARY]
+            .into_iter()
+            .chain(PLOTS)
+            .map(String::from)
+            .collect(),
     }
 }
 
@@ -471,20 +295,23 @@ fn screen(s: &RunSummary, r: &SimResult, out: &Path) -> String {
 }
 
 /// Runs `flexarm run` (or the default job, which passes `flexarm-out/default`).
-pub fn run(model_args: &ModelArgs, sim: &SimArgs, default_out: &str) -> Result<(), CliError> {
-    let p = prepare(model_args, sim, default_out)?;
+pub fn run(
+    model_args: &ModelArgs,
+    sim: &SimArgs,
+    ctl: &ControlArgs,
+    default_out: &str,
+) -> Result<(), CliError> {
+    let p = prepare(model_args, sim, ctl, default_out)?;
     // Bad `--out` is still bad input (exit 2) and is found before the simulation runs.
     let folder = OutputFolder::prepare(&p.out)?;
-    let result = match &p.table {
-        Some(t) => simulate(&p.model, &OpenLoop(t.clone()), &p.init, &p.opts),
-        None => simulate(&p.model, &Passive, &p.init, &p.opts),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
-    let s = summary(&p, model_args, sim, &result);
+    let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let s = summary(&p, model_args, sim, ctl, &result);
     let json = serde_json::to_string_pretty(&s)
         .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
     folder.write(TIMESERIES, timeseries_csv(&result.samples).as_bytes())?;
     folder.write(SUMMARY, (json + "\n").as_bytes())?;
+    write_plots(folder.staging(), &result.samples)?;
     let out = folder.target().to_path_buf();
     folder.commit()?;
     if !sim.quiet {

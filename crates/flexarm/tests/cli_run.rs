@@ -66,10 +66,14 @@ fn default_job_writes_both_files() {
     );
     assert!(stdout.contains("flexarm-out/default"), "{stdout}");
     let d = dir.path().join("flexarm-out/default");
-    assert_eq!(entries(&d), ["summary.json", "timeseries.csv"]);
+    assert_eq!(entries(&d), ["plots", "summary.json", "timeseries.csv"]);
+    assert_eq!(
+        entries(&d.join("plots")),
+        ["drives.png", "end_effector.png", "joints.png", "tips.png"]
+    );
     assert_eq!(entries(&dir.path().join("flexarm-out")), ["default"]);
     let csv = fs::read_to_string(d.join("timeseries.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 1001);
+    assert_eq!(csv.lines().count(), 1 + 2001);
     let s = read_json(&d.join("summary.json"));
     assert_eq!(s["status"], "complete");
     assert_eq!(s["partial"], false);
@@ -78,12 +82,101 @@ fn default_job_writes_both_files() {
     assert_eq!(s["payload"]["mass_kg"], 1.0);
     assert_eq!(s["initial"]["flex"], "static");
     assert_eq!(s["initial"]["theta1_deg"], 15.0);
-    assert_eq!(s["simulation"]["end_time_s"], 2.0);
+    assert_eq!(s["simulation"]["end_time_s"], 4.0);
     assert_eq!(s["solver"]["method_requested"], "auto");
-    let drift = s["energy_drift"]["max_relative_deviation"]
-        .as_f64()
+    // The thesis case: ijc, ramp from 15/15 to 45/45 deg in 1 s; every metric finite.
+    assert_eq!(s["controller"]["kind"], "ijc");
+    assert_eq!(s["controller"]["reference"]["profile"], "ramp");
+    assert_eq!(s["controller"]["reference"]["goal_deg"][0], 45.0);
+    let m = &s["metrics"];
+    for j in 0..2 {
+        for key in [
+            "overshoot_percent",
+            "settling_time_s",
+            "rise_time_s",
+            "lag_s",
+            "max_tracking_error_rad",
+        ] {
+            let v = m["joints"][j][key].as_f64();
+            assert!(
+                v.is_some_and(f64::is_finite),
+                "joint {j} {key}: {:?}",
+                m["joints"][j][key]
+            );
+        }
+        for key in [
+            "peak_motor_torque_nm",
+            "peak_voltage_v",
+            "time_in_saturation_s",
+        ] {
+            assert!(
+                m["actuators"][j][key].as_f64().is_some_and(f64::is_finite),
+                "actuator {j} {key}"
+            );
+        }
+    }
+    for key in [
+        "max_deviation_m",
+        "rms_deviation_m",
+        "mean_dynamic_error_m",
+        "residual_amplitude_m",
+    ] {
+        assert!(
+            m["end_effector"][key].as_f64().is_some_and(f64::is_finite),
+            "end effector {key}"
+        );
+    }
+    println!("default job metrics: {m}");
+}
+
+#[test]
+fn rigid_version_of_the_default_move_reaches_the_goal_and_settles() {
+    let dir = TempDir::new().unwrap();
+    let out = flexarm(dir.path())
+        .args([
+            "run",
+            "--model",
+            "rr",
+            "--controller",
+            "ijc",
+            "--goal-deg",
+            "45",
+            "45",
+        ])
+        .args(["--end-time", "4", "--out", "rr"])
+        .output()
         .unwrap();
-    assert!(drift < 1e-4, "energy drift {drift}");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = read_json(&dir.path().join("rr/summary.json"));
+    let csv = fs::read_to_string(dir.path().join("rr/timeseries.csv")).unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let goal = 45f64.to_radians();
+    let size = goal - 15f64.to_radians();
+    for j in 0..2 {
+        let err = (last[1 + j] - goal).abs();
+        assert!(
+            err < 0.02 * size,
+            "joint {j}: final error {err} rad, 2 % band {}",
+            0.02 * size
+        );
+        let settle = s["metrics"]["joints"][j]["settling_time_s"].as_f64();
+        println!("RR joint {j}: final error {err:.2e} rad, settling {settle:?} s");
+        assert!(
+            settle.is_some_and(|t| t < 4.0),
+            "joint {j} does not settle: {settle:?}"
+        );
+    }
 }
 
 #[test]
@@ -105,13 +198,14 @@ fn rr_with_torque_table_writes_rows_and_summary() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,theta1,theta2,dtheta1,dtheta2,w1_tip,w2_tip,eta1_tip,eta2_tip,ee_x,ee_y,ee_z,ee_dev,tau1,tau2,energy"
+        "t,theta1,theta2,dtheta1,dtheta2,w1_tip,w2_tip,eta1_tip,eta2_tip,ee_x,ee_y,ee_z,ee_dev,tau1,tau2,energy,\
+theta1_ref,theta2_ref,dtheta1_ref,dtheta2_ref,v1,v2,motor_torque1,motor_torque2,saturated1,saturated2"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 21); // 0.2 / 0.01 + 1
-    assert!(rows.iter().all(|r| r.len() == 16));
+    assert!(rows.iter().all(|r| r.len() == 26));
     assert_eq!(rows[20][0], 0.2);
     // torques follow the table: tau1 = 2 N m at t = 0.1 s
     assert!((rows[10][13] - 2.0).abs() < 1e-12, "{:?}", rows[10]);

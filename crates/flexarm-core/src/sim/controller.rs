@@ -7,6 +7,7 @@
 //! exact Jacobian of the closed loop.
 
 use super::torque_table::TorqueTable;
+use crate::control::ActuatorState;
 
 /// Joint-torque law `tau = u(t, q, qdot)`.
 pub trait Controller {
@@ -22,6 +23,17 @@ pub trait Controller {
     /// Short name for reports.
     fn name(&self) -> &str {
         "custom"
+    }
+
+    /// Reference joint angles (rad) and rates (rad/s) at t, for controllers that track one.
+    fn reference_at(&self, _t: f64) -> Option<[[f64; 2]; 2]> {
+        None
+    }
+
+    /// Actuator state of each joint (voltage, current, motor torque, saturation) at
+    /// (t, q, qdot), for controllers that drive actuators.
+    fn drives(&self, _t: f64, _q: &[f64], _qd: &[f64]) -> Option<[ActuatorState; 2]> {
+        None
     }
 }
 

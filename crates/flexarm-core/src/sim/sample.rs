@@ -19,25 +19,59 @@ pub struct Sample {
     pub ee_dev: f64,
     /// Joint torques (N m).
     pub tau: [f64; 2],
+    /// Reference joint angles (rad); NaN when the controller tracks none.
+    pub theta_ref: [f64; 2],
+    /// Reference joint rates (rad/s); NaN when the controller tracks none.
+    pub dtheta_ref: [f64; 2],
+    /// Motor voltages after the amplifier limit (V); NaN without servo actuators.
+    pub voltage: [f64; 2],
+    /// Motor torques at the motor shaft (N m); NaN without actuators.
+    pub motor_torque: [f64; 2],
+    /// Whether each joint's actuator is saturated (voltage or torque limit).
+    pub saturated: [bool; 2],
     /// Total energy T + V (J).
     pub energy: f64,
 }
 
 impl Sample {
     /// Column names, in the order of [`Sample::values`].
-    pub const COLUMNS: [&'static str; 16] = [
-        "t", "theta1", "theta2", "dtheta1", "dtheta2", "w1_tip", "w2_tip", "eta1_tip", "eta2_tip",
-        "ee_x", "ee_y", "ee_z", "ee_dev", "tau1", "tau2", "energy",
+    pub const COLUMNS: [&'static str; 26] = [
+        "t",
+        "theta1",
+        "theta2",
+        "dtheta1",
+        "dtheta2",
+        "w1_tip",
+        "w2_tip",
+        "eta1_tip",
+        "eta2_tip",
+        "ee_x",
+        "ee_y",
+        "ee_z",
+        "ee_dev",
+        "tau1",
+        "tau2",
+        "energy",
+        "theta1_ref",
+        "theta2_ref",
+        "dtheta1_ref",
+        "dtheta2_ref",
+        "v1",
+        "v2",
+        "motor_torque1",
+        "motor_torque2",
+        "saturated1",
+        "saturated2",
     ];
 
     /// Units of each column.
-    pub const UNITS: [&'static str; 16] = [
+    pub const UNITS: [&'static str; 26] = [
         "s", "rad", "rad", "rad/s", "rad/s", "m", "m", "rad", "rad", "m", "m", "m", "m", "N m",
-        "N m", "J",
+        "N m", "J", "rad", "rad", "rad/s", "rad/s", "V", "V", "N m", "N m", "0/1", "0/1",
     ];
 
     /// The row's values in column order.
-    pub fn values(&self) -> [f64; 16] {
+    pub fn values(&self) -> [f64; 26] {
         [
             self.t,
             self.theta[0],
@@ -55,6 +89,16 @@ impl Sample {
             self.tau[0],
             self.tau[1],
             self.energy,
+            self.theta_ref[0],
+            self.theta_ref[1],
+            self.dtheta_ref[0],
+            self.dtheta_ref[1],
+            self.voltage[0],
+            self.voltage[1],
+            self.motor_torque[0],
+            self.motor_torque[1],
+            f64::from(u8::from(self.saturated[0])),
+            f64::from(u8::from(self.saturated[1])),
         ]
     }
 }

@@ -8,6 +8,7 @@ use super::arm_system::ArmSystem;
 use super::controller::Controller;
 use super::initial::InitialState;
 use super::sample::Sample;
+use crate::control::ActuatorState;
 use crate::integrate::{
     integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
 };
@@ -188,6 +189,11 @@ pub fn simulate<C: Controller + ?Sized>(
     let observer = |t: f64, x: &[f64]| {
         let (q, qd) = x.split_at(n);
         let o = d.observe(q);
+        let [r_angle, r_rate] = controller.reference_at(t).unwrap_or([[f64::NAN; 2]; 2]);
+        let drives = controller.drives(t, q, qd);
+        let per_joint =
+            |f: fn(&ActuatorState) -> f64| drives.map_or([f64::NAN; 2], |a| [f(&a[0]), f(&a[1])]);
+        let saturated = drives.map_or([false; 2], |a| [a[0].saturated, a[1].saturated]);
         samples.push(Sample {
             t,
             theta: [q[0], q[1]],
@@ -198,6 +204,11 @@ pub fn simulate<C: Controller + ?Sized>(
             ee_dev: o.deviation(),
             tau: controller.torques(t, q, qd),
             energy: d.energy(q, qd, &mut ws).total(),
+            theta_ref: r_angle,
+            dtheta_ref: r_rate,
+            voltage: per_joint(|a| a.voltage),
+            motor_torque: per_joint(|a| a.motor_torque),
+            saturated,
         });
         states.push(x.to_vec());
         ControlFlow::Continue(())
