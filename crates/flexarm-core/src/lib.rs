@@ -26,6 +26,12 @@
 //! * [`integrate`]: stiff (BDF, ESDIRK34, TR-BDF2) and explicit (Tsit45)
 //!   integrators from diffsol behind a small [`integrate::OdeSystem`] trait,
 //!   with dense output, statistics and failure reporting.
+//! * [`control`]: geared DC servos and the joint control laws of the thesis
+//!   (individual joint control, gravity feedforward, nonlinear feedback,
+//!   computed torque, flexible feedback), each a [`sim::Controller`].
+//! * [`trajectory`]: reference moves (the thesis's bang-bang and ramp, and a
+//!   quintic), and [`metrics`]: overshoot, settling, lag, end-effector
+//!   vibration and actuator use, computed from a run's samples.
 //! * [`sim`]: [`sim::simulate`] composes dynamics, a [`sim::Controller`], an
 //!   integrator and an observer into a run of [`sim::Sample`]s.
 //!

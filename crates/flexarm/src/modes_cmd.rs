@@ -75,6 +75,21 @@ pub struct LockedReport {
     pub frequency_hz: Vec<f64>,
 }
 
+/// The thesis's optimal gear ratio `N = sqrt(J_L / J_m)` at the initial configuration.
+#[derive(Serialize, Debug)]
+pub struct GearReportJson {
+    /// Load inertia seen by each joint from the rigid model, rotor excluded (kg m^2).
+    pub load_inertia_kg_m2: [f64; 2],
+    /// Motor rotor inertia (kg m^2).
+    pub rotor_inertia_kg_m2: [f64; 2],
+    /// `sqrt(J_L / J_m)` per joint.
+    pub optimal_ratio: [f64; 2],
+    /// The ratios of the parameters.
+    pub ratio: [f64; 2],
+    /// The thesis's 400 and 175.
+    pub thesis_ratio: [f64; 2],
+}
+
 /// The full report.
 #[derive(Serialize, Debug)]
 pub struct ModesReport {
@@ -92,6 +107,8 @@ pub struct ModesReport {
     pub links: Vec<LinkReport>,
     /// Joints locked, linearized at the initial configuration.
     pub arm_locked: LockedReport,
+    /// Optimal gear ratios at the initial configuration.
+    pub gear: GearReportJson,
 }
 
 fn hz(w: &[f64]) -> Vec<f64> {
@@ -172,6 +189,8 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
         .dynamics
         .linearize_locked(&model.undeformed())
         .map_err(|e| CliError::failure(format!("linearization failed: {e}")))?;
+    let g = flexarm_core::control::gear_report(p, model.initial_joints)
+        .map_err(|e| CliError::failure(format!("gear ratios: {e}")))?;
     Ok(ModesReport {
         version: env!("CARGO_PKG_VERSION").to_string(),
         model: model.spec.kind.name().to_string(),
@@ -190,6 +209,13 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
             coordinates: model.coordinate_names()[2..].to_vec(),
             frequency_hz: hz(&lin.omega),
             omega_rad_s: lin.omega,
+        },
+        gear: GearReportJson {
+            load_inertia_kg_m2: g.load_inertia,
+            rotor_inertia_kg_m2: g.rotor_inertia,
+            optimal_ratio: g.optimal,
+            ratio: g.current,
+            thesis_ratio: g.thesis,
         },
     })
 }
@@ -235,6 +261,12 @@ pub fn render_text(r: &ModesReport) -> String {
         r.arm_locked.coordinates.join(", "),
         list(&r.arm_locked.omega_rad_s, 2),
         list(&r.arm_locked.frequency_hz, 2)
+    );
+    let g = &r.gear;
+    s += &format!(
+        "gear ratio sqrt(J_L/J_m): joint 1 {:.1} (J_L {:.3} kg m^2), joint 2 {:.1} (J_L {:.3} kg m^2); model uses {:.0} / {:.0}, thesis {:.0} / {:.0}\n",
+        g.optimal_ratio[0], g.load_inertia_kg_m2[0], g.optimal_ratio[1], g.load_inertia_kg_m2[1],
+        g.ratio[0], g.ratio[1], g.thesis_ratio[0], g.thesis_ratio[1]
     );
     s
 }
