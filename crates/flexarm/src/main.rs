@@ -1,27 +1,28 @@
 //! The `flexarm` command line.
 //!
-//! `flexarm` with no arguments runs the built-in default job (the thesis arm, TFTFEL,
-//! released at rest from 15 / 15 deg in static equilibrium, 2 s, into
-//! `flexarm-out/default`); subcommands simulate (`run`) or report on a model (`modes`).
-//! See `flexarm --help`.
+//! `flexarm` with no arguments runs the built-in default scenario (the thesis arm,
+//! TFTFEL, 1 kg eccentric payload, ramp 15 / 15 -> 45 / 45 deg in 1 s by individual joint
+//! control, 4 s) into `flexarm-out/default`. Subcommands: `run` a scenario file, `modes`
+//! of a scenario's model, print the default `scenario`. See `flexarm --help`.
 
-mod control_args;
+mod control_build;
 mod error;
 mod metrics_report;
-mod model_args;
 mod modes_cmd;
 mod output;
+mod parquet_out;
 mod plot;
 mod plots_out;
+mod progress;
 mod run_cmd;
 mod run_summary;
-mod sim_args;
+mod scenario;
 
-use clap::{Args, Parser, Subcommand};
-use control_args::ControlArgs;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
 use error::CliError;
-use model_args::ModelArgs;
-use sim_args::SimArgs;
+use run_cmd::RunRequest;
 
 /// Output folder of `flexarm run` without `--out`.
 const RUN_OUT: &str = "flexarm-out/run";
@@ -29,53 +30,72 @@ const RUN_OUT: &str = "flexarm-out/run";
 const DEFAULT_OUT: &str = "flexarm-out/default";
 
 /// Simulator of two-link robot arms with elastic links (Hinds 1988).
-///
-/// Without a subcommand, runs the default job: thesis preset, TFTFEL, 1 mode per field,
-/// 1 kg eccentric payload, released at rest from 15 / 15 deg in static equilibrium,
-/// 2 s with output every 0.002 s, method auto, written to flexarm-out/default.
 #[derive(Parser, Debug)]
 #[command(
     version,
     about,
     long_about = None,
-    after_help = "Without a command, runs the default job: thesis preset, TFTFEL, 1 mode per field, \
-1 kg eccentric payload, released at rest from 15 / 15 deg in static equilibrium, 2 s, \
-output every 0.002 s, method auto, written to flexarm-out/default."
+    after_help = "Without a command, runs the default scenario (`flexarm scenario` prints it): thesis \
+preset, TFTFEL, 1 kg eccentric payload, ramp from 15 / 15 to 45 / 45 deg in 1 s by individual joint \
+control (servo, P = 100), 4 s, written to flexarm-out/default.\n\n\
+Exit codes: 0 success, 2 bad input (nothing written), 1 simulation failure (partial outputs kept)."
 )]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
 }
 
-// Parsed once per process: the size difference between the variants does not matter.
-#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Simulate the arm and write timeseries.csv and summary.json into an output folder.
-    ///
-    /// Example: flexarm run --model ttfel --end-time 1 --torque-table tau.csv --out runs/a
+    /// Simulate a scenario; write timeseries.csv, summary.json, scenario.toml and plots/.
+    #[command(
+        after_help = "Examples:\n  flexarm run scenarios/bang_bang.toml --out runs/bb\n  \
+flexarm run --set payload.mass=3 --set simulation.end_time=2\n  \
+flexarm run runs/bb/scenario.toml --out runs/bb-again   # reproduces runs/bb bit for bit\n\n\
+Keys and units: docs/scenarios.md. Exit codes: 0 success, 2 bad input, 1 simulation failure."
+    )]
     Run {
-        #[command(flatten)]
-        model: ModelArgs,
-        #[command(flatten)]
-        sim: SimArgs,
-        #[command(flatten)]
-        control: ControlArgs,
+        /// Scenario file (TOML); default: the built-in default scenario.
+        scenario: Option<PathBuf>,
+        /// Output folder (replaced when the run is written); default: flexarm-out/run.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Override one key by its dotted path with a TOML value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Print nothing but errors (no summary, no progress).
+        #[arg(long)]
+        quiet: bool,
+        /// Output format of the time series besides CSV: csv or parquet
+        /// (same as --set outputs.format=...).
+        #[arg(long, value_name = "csv|parquet")]
+        format: Option<String>,
     },
     /// Section properties, tip bodies, mode eigenvalues and natural frequencies.
-    ///
-    /// Example: flexarm modes --preset thesis --model tftfel --bending-modes 2 --json
+    #[command(
+        after_help = "Example:\n  flexarm modes --set model.kind=ttfel --set model.bending_modes=3 --json"
+    )]
     Modes {
-        #[command(flatten)]
-        model: ModelArgs,
+        /// Scenario file (TOML); default: the built-in default scenario.
+        scenario: Option<PathBuf>,
+        /// Override one key by its dotted path with a TOML value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Parameter preset (thesis, thesis-original): shorthand for `--set preset=NAME`.
+        #[arg(long)]
+        preset: Option<String>,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
     },
+    /// Print the default scenario as commented TOML, a starting point for your own.
+    #[command(after_help = "Example:\n  flexarm scenario > mine.toml && flexarm run mine.toml")]
+    Scenario,
 }
 
-fn modes(model: &ModelArgs, json: bool) -> Result<(), CliError> {
-    let m = model.build()?;
+fn modes(file: Option<&std::path::Path>, sets: &[String], json: bool) -> Result<(), CliError> {
+    let l = scenario::load(file, sets)?;
+    let m = scenario::build_model(&l)?;
     let r = modes_cmd::report(&m)?;
     if json {
         let text =
@@ -91,33 +111,46 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Some(Command::Run {
-            model,
-            sim,
-            control,
-        }) => run_cmd::run(model, sim, control, RUN_OUT),
-        Some(Command::Modes { model, json }) => modes(model, *json),
-        None => {
-            let model = defaults::<ModelArgs>();
-            let mut sim = defaults::<SimArgs>();
-            sim.end_time = 4.0;
-            let mut control = defaults::<ControlArgs>();
-            control.controller = "ijc".into();
-            control.goal_deg = Some(vec![45.0, 45.0]);
-            run_cmd::run(&model, &sim, &control, DEFAULT_OUT)
+            scenario,
+            out,
+            sets,
+            quiet,
+            format,
+        }) => {
+            let mut sets = sets.clone();
+            if let Some(f) = format {
+                sets.push(format!("outputs.format={f}"));
+            }
+            run_cmd::run(&RunRequest {
+                file: scenario.as_deref(),
+                sets: &sets,
+                out: out.clone().unwrap_or_else(|| PathBuf::from(RUN_OUT)),
+                quiet: *quiet,
+            })
         }
+        Some(Command::Modes {
+            scenario,
+            sets,
+            preset,
+            json,
+        }) => {
+            let mut all: Vec<String> = preset.iter().map(|p| format!("preset={p:?}")).collect();
+            all.extend(sets.iter().cloned());
+            modes(scenario.as_deref(), &all, *json)
+        }
+        Some(Command::Scenario) => {
+            print!("{}", scenario::default_scenario_text());
+            Ok(())
+        }
+        None => run_cmd::run(&RunRequest {
+            file: None,
+            sets: &[],
+            out: PathBuf::from(DEFAULT_OUT),
+            quiet: false,
+        }),
     };
     if let Err(e) = result {
         eprintln!("flexarm: {e}");
         std::process::exit(e.code);
     }
-}
-
-/// Options at their defaults (as if no flag were given).
-fn defaults<T: Args>() -> T {
-    #[derive(Parser)]
-    struct Wrap<U: Args> {
-        #[command(flatten)]
-        inner: U,
-    }
-    Wrap::<T>::parse_from(["flexarm"]).inner
 }

@@ -3,27 +3,28 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use flexarm_core::integrate::Status;
-use flexarm_core::model::arm::ArmModel;
-use flexarm_core::modes::ModeFamily;
-use flexarm_core::sim::{
-    initial_state, simulate, InitialFlex, InitialState, MethodChoice, Sample, SimOptions,
-    SimResult, TorqueTable,
-};
+use sha2::{Digest, Sha256};
 
-use crate::control_args::{Built, ControlArgs};
+use flexarm_core::integrate::Status;
+use flexarm_core::modes::ModeFamily;
+use flexarm_core::sim::{simulate, InitialFlex, MethodChoice, Sample, SimResult};
+
 use crate::error::CliError;
 use crate::metrics_report::metrics;
-use crate::model_args::ModelArgs;
 use crate::output::OutputFolder;
 use crate::plots_out::{write_plots, PLOTS};
+use crate::progress::Progress;
 use crate::run_summary::*;
-use crate::sim_args::SimArgs;
+use crate::scenario::{self, Loaded, Resolved};
 
 /// Name of the time-series file in the output folder.
 pub const TIMESERIES: &str = "timeseries.csv";
 /// Name of the summary file in the output folder.
 pub const SUMMARY: &str = "summary.json";
+/// Name of the resolved scenario in the output folder.
+pub const SCENARIO: &str = "scenario.toml";
+/// Name of the Parquet time series (with `outputs.format = "parquet"`).
+pub const PARQUET: &str = "timeseries.parquet";
 
 /// Name of a mode family as the CLI spells it.
 pub fn family_name(f: ModeFamily) -> &'static str {
@@ -31,23 +32,6 @@ pub fn family_name(f: ModeFamily) -> &'static str {
         ModeFamily::ClampedFree => "clamped-free",
         ModeFamily::ClampedLoaded => "clamped-loaded",
     }
-}
-
-/// Reads and parses a torque table file (bad input names the file and the line).
-pub fn read_table(path: &Path) -> Result<TorqueTable, CliError> {
-    let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("--torque-table = {shown}: cannot read: {e}")))?;
-    TorqueTable::parse(&text).map_err(|e| {
-        if e.line == 0 {
-            CliError::input(format!("--torque-table = {shown}: {e}"))
-        } else {
-            CliError::input(format!(
-                "--torque-table = {shown}, line {}: {}",
-                e.line, e.message
-            ))
-        }
-    })
 }
 
 /// The time series as CSV: header, then one row per sample in shortest round-trip form.
@@ -67,55 +51,8 @@ pub fn timeseries_csv(samples: &[Sample]) -> String {
     s
 }
 
-/// Everything a run needs, checked: nothing has been written yet.
-struct Prepared {
-    model: ArmModel,
-    opts: SimOptions,
-    flex: InitialFlex,
-    init: InitialState,
-    table: Option<TorqueTable>,
-    control: Built,
-    out: PathBuf,
-}
-
-fn prepare(
-    model: &ModelArgs,
-    sim: &SimArgs,
-    ctl: &ControlArgs,
-    default_out: &str,
-) -> Result<Prepared, CliError> {
-    let built = model.build()?;
-    let mut opts = sim.sim_options()?;
-    let flex = sim.initial_flex()?;
-    let table = sim.torque_table.as_deref().map(read_table).transpose()?;
-    let control = ctl.build(&built, table.as_ref())?;
-    if let Some(period) = control.sample_period {
-        opts.solver.max_step = Some(opts.solver.max_step.map_or(period, |h| h.min(period)));
-    }
-    let init = initial_state(&built, &flex, [0.0; 2])
-        .map_err(|e| CliError::input(format!("--initial = {}: {e}", sim.initial)))?;
-    let out = sim
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(default_out));
-    Ok(Prepared {
-        model: built,
-        opts,
-        flex,
-        init,
-        table,
-        control,
-        out,
-    })
-}
-
-fn summary(
-    p: &Prepared,
-    model_args: &ModelArgs,
-    sim: &SimArgs,
-    ctl: &ControlArgs,
-    r: &SimResult,
-) -> RunSummary {
+fn summary(p: &Resolved, l: &Loaded, hash: &str, files: Vec<String>, r: &SimResult) -> RunSummary {
+    let sc = &l.scenario;
     let m = &p.model;
     let conservative =
         p.table.is_none() && p.control.reference.is_none() && m.spec.damping_ratio == 0.0;
@@ -143,7 +80,9 @@ fn summary(
         status: status.into(),
         partial: !r.status.is_complete(),
         failure,
-        preset: model_args.preset.clone(),
+        preset: sc.preset.clone(),
+        scenario_sha256: hash.to_string(),
+        scenario_file: l.label.clone(),
         model: ModelSummary {
             kind: m.spec.kind.name().to_string(),
             bending_modes: m.spec.bending_modes,
@@ -156,12 +95,12 @@ fn summary(
         payload: PayloadSummary {
             mass_kg: m.params.payload.mass,
             offset_m: m.params.payload.offset,
-            centred: model_args.centred,
+            centred: m.params.payload.offset == [0.0; 3],
         },
         initial: InitialSummary {
-            flex: sim.initial.clone(),
-            theta1_deg: model_args.joints_deg[0],
-            theta2_deg: model_args.joints_deg[1],
+            flex: sc.initial.flex.clone(),
+            theta1_deg: sc.initial.joints_deg[0],
+            theta2_deg: sc.initial.joints_deg[1],
             joint_rates_rad_s: [p.init.qd[0], p.init.qd[1]],
             static_residual: p.init.residual,
             static_newton_iterations: matches!(p.flex, InitialFlex::Static)
@@ -170,9 +109,14 @@ fn summary(
         },
         controller: ControllerSummary {
             kind: p.control.controller.name().into(),
-            torque_table: sim.torque_table.as_ref().map(|t| t.display().to_string()),
-            actuator: p.control.reference.as_ref().map(|_| ctl.actuator.clone()),
-            pole_rad_s: (p.control.reference.is_some() && ctl.kp.is_none()).then_some(ctl.pole),
+            torque_table: p.table.as_ref().map(|_| sc.control.torque_table.clone()),
+            actuator: p
+                .control
+                .reference
+                .as_ref()
+                .map(|_| sc.control.actuator.clone()),
+            pole_rad_s: (p.control.reference.is_some() && sc.control.gains == "pole")
+                .then_some(sc.control.pole),
             kp: p.control.gains.map(|g| g.kp),
             kv: p.control.gains.map(|g| g.kv),
             sample_period_s: p.control.sample_period,
@@ -224,11 +168,7 @@ fn summary(
             .reference
             .as_ref()
             .and_then(|mv| metrics(&r.samples, mv)),
-        files: [TIMESERIES, SUMMARY]
-            .into_iter()
-            .chain(PLOTS)
-            .map(String::from)
-            .collect(),
+        files,
     }
 }
 
@@ -294,27 +234,75 @@ fn screen(s: &RunSummary, r: &SimResult, out: &Path) -> String {
     t
 }
 
-/// Runs `flexarm run` (or the default job, which passes `flexarm-out/default`).
-pub fn run(
-    model_args: &ModelArgs,
-    sim: &SimArgs,
-    ctl: &ControlArgs,
-    default_out: &str,
-) -> Result<(), CliError> {
-    let p = prepare(model_args, sim, ctl, default_out)?;
+/// How `flexarm run` was asked to run (beyond the scenario).
+pub struct RunRequest<'a> {
+    /// The scenario file; `None` for the built-in default.
+    pub file: Option<&'a Path>,
+    /// `--set KEY=VALUE`, in order.
+    pub sets: &'a [String],
+    /// Output folder.
+    pub out: PathBuf,
+    /// `--quiet`.
+    pub quiet: bool,
+}
+
+/// Lowercase hex SHA-256 of `text`.
+pub fn sha256_hex(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Runs `flexarm run` (or the default job).
+pub fn run(req: &RunRequest) -> Result<(), CliError> {
+    let l = scenario::load(req.file, req.sets)?;
+    let p = scenario::build(&l)?;
+    let format = l.scenario.outputs.format.as_str();
+    if !matches!(format, "csv" | "parquet") {
+        return Err(CliError::input(format!(
+            "{}: outputs.format = \"{format}\": allowed are csv, parquet",
+            l.source_of("outputs.format")
+        )));
+    }
+    let text = scenario::commented(
+        &l.scenario,
+        &format!(
+            "Resolved flexarm scenario (flexarm {}): every key spelled out.\n\
+             `flexarm run scenario.toml` reproduces this run bit for bit.",
+            env!("CARGO_PKG_VERSION")
+        ),
+    );
+    let hash = sha256_hex(&text);
     // Bad `--out` is still bad input (exit 2) and is found before the simulation runs.
-    let folder = OutputFolder::prepare(&p.out)?;
-    let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts)
-        .map_err(|e| CliError::input(e.to_string()))?;
-    let s = summary(&p, model_args, sim, ctl, &result);
+    let folder = OutputFolder::prepare(&req.out)?;
+    let progress = Progress::start(req.quiet);
+    let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts);
+    progress.finish();
+    let result = result.map_err(|e| CliError::input(e.to_string()))?;
+    let mut files: Vec<String> = vec![TIMESERIES.into(), SUMMARY.into(), SCENARIO.into()];
+    if format == "parquet" {
+        files.push(PARQUET.into());
+    }
+    if l.scenario.outputs.plots {
+        files.extend(PLOTS.iter().map(|s| s.to_string()));
+    }
+    let s = summary(&p, &l, &hash, files, &result);
     let json = serde_json::to_string_pretty(&s)
         .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
     folder.write(TIMESERIES, timeseries_csv(&result.samples).as_bytes())?;
+    folder.write(SCENARIO, text.as_bytes())?;
+    if format == "parquet" {
+        let bytes = crate::parquet_out::timeseries_parquet(&result.samples)?;
+        folder.write(PARQUET, &bytes)?;
+    }
     folder.write(SUMMARY, (json + "\n").as_bytes())?;
-    write_plots(folder.staging(), &result.samples)?;
+    if l.scenario.outputs.plots {
+        write_plots(folder.staging(), &result.samples)?;
+    }
     let out = folder.target().to_path_buf();
     folder.commit()?;
-    if !sim.quiet {
+    if !req.quiet {
         print!("{}", screen(&s, &result, &out));
     }
     match s.failure {

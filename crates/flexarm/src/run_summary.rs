@@ -30,7 +30,7 @@ pub struct PayloadSummary {
     pub mass_kg: f64,
     /// Payload CG in the end-effector frame x3, y3, z3 (m).
     pub offset_m: [f64; 3],
-    /// Whether `--centred` put the CG at the end-effector origin.
+    /// Whether the payload CG is at the end-effector origin (`payload.offset = [0, 0, 0]`).
     pub centred: bool,
 }
 
@@ -218,6 +218,10 @@ pub struct RunSummary {
     pub failure: Option<FailureSummary>,
     /// Parameter preset: thesis or thesis-original.
     pub preset: String,
+    /// SHA-256 (hex) of the resolved `scenario.toml` written with the run.
+    pub scenario_sha256: String,
+    /// The scenario file as given, or `default scenario`.
+    pub scenario_file: String,
     /// The model.
     pub model: ModelSummary,
     /// The payload.

@@ -22,31 +22,6 @@ fn entries(dir: &Path) -> Vec<String> {
     v
 }
 
-/// Runs `flexarm run ARGS --out out` in a fresh tempdir, expecting exit code 2 with a
-/// message containing every one of `needles`, no panic, and nothing created in the tempdir
-/// except the given `keep` files.
-fn bad_input(args: &[&str], needles: &[&str], keep: &[(&str, &str)]) {
-    let dir = TempDir::new().unwrap();
-    for (name, text) in keep {
-        fs::write(dir.path().join(name), text).unwrap();
-    }
-    let out = flexarm(dir.path())
-        .arg("run")
-        .args(args)
-        .args(["--out", "out/run"])
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {stderr}");
-    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
-    for n in needles {
-        assert!(stderr.contains(n), "{args:?}: stderr lacks {n:?}: {stderr}");
-    }
-    let mut expected: Vec<String> = keep.iter().map(|(n, _)| n.to_string()).collect();
-    expected.sort();
-    assert_eq!(entries(dir.path()), expected, "{args:?} left files behind");
-}
-
 fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -66,7 +41,10 @@ fn default_job_writes_both_files() {
     );
     assert!(stdout.contains("flexarm-out/default"), "{stdout}");
     let d = dir.path().join("flexarm-out/default");
-    assert_eq!(entries(&d), ["plots", "summary.json", "timeseries.csv"]);
+    assert_eq!(
+        entries(&d),
+        ["plots", "scenario.toml", "summary.json", "timeseries.csv"]
+    );
     assert_eq!(
         entries(&d.join("plots")),
         ["drives.png", "end_effector.png", "joints.png", "tips.png"]
@@ -135,15 +113,14 @@ fn rigid_version_of_the_default_move_reaches_the_goal_and_settles() {
     let out = flexarm(dir.path())
         .args([
             "run",
-            "--model",
-            "rr",
-            "--controller",
-            "ijc",
-            "--goal-deg",
-            "45",
-            "45",
+            "--set",
+            "model.kind=rr",
+            "--set",
+            "control.kind=ijc",
+            "--set",
+            "trajectory.goal_deg=[45, 45]",
         ])
-        .args(["--end-time", "4", "--out", "rr"])
+        .args(["--set", "simulation.end_time=4", "--out", "rr"])
         .output()
         .unwrap();
     assert_eq!(
@@ -184,8 +161,21 @@ fn rr_with_torque_table_writes_rows_and_summary() {
     let dir = TempDir::new().unwrap();
     fs::write(dir.path().join("tau.csv"), TABLE).unwrap();
     let out = flexarm(dir.path())
-        .args(["run", "--model", "rr", "--torque-table", "tau.csv"])
-        .args(["--end-time", "0.2", "--output-dt", "0.01", "--out", "res"])
+        .args([
+            "run",
+            "--set",
+            "model.kind=rr",
+            "--set",
+            "control.kind=open-loop",
+        ])
+        .args(["--set", "control.torque_table=\"tau.csv\""])
+        .args([
+            "--set",
+            "simulation.end_time=0.2",
+            "--set",
+            "simulation.output_dt=0.01",
+        ])
+        .args(["--out", "res"])
         .output()
         .unwrap();
     assert_eq!(
@@ -274,15 +264,33 @@ fn conservative_rr_reports_drift_and_replaces_old_output() {
     let dir = TempDir::new().unwrap();
     let run = |extra: &[&str]| {
         flexarm(dir.path())
-            .args(["run", "--model", "rr", "--end-time", "0.2", "--out", "o"])
+            .args([
+                "run",
+                "--set",
+                "model.kind=rr",
+                "--set",
+                "simulation.end_time=0.2",
+            ])
+            .args([
+                "--set",
+                "control.kind=none",
+                "--set",
+                "trajectory.goal_deg=[15, 15]",
+            ])
+            .args(["--out", "o"])
             .args(extra)
             .output()
             .unwrap()
     };
-    let first = run(&["--quiet", "--method", "esdirk34"]);
+    let first = run(&["--quiet", "--set", "simulation.method=esdirk34"]);
     assert_eq!(first.status.code(), Some(0));
     assert!(first.stdout.is_empty(), "--quiet printed something");
-    let second = run(&["--output-dt", "0.1", "--initial", "undeformed"]);
+    let second = run(&[
+        "--set",
+        "simulation.output_dt=0.1",
+        "--set",
+        "initial.flex=undeformed",
+    ]);
     assert_eq!(second.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&second.stdout).contains("energy drift"));
     assert_eq!(entries(dir.path()), ["o"]);
@@ -300,7 +308,14 @@ fn conservative_rr_reports_drift_and_replaces_old_output() {
 fn numerical_failure_writes_partial_outputs_and_exits_1() {
     let dir = TempDir::new().unwrap();
     let out = flexarm(dir.path())
-        .args(["run", "--model", "ttel", "--max-steps", "3", "--out", "f"])
+        .args([
+            "run",
+            "--set",
+            "model.kind=ttel",
+            "--set",
+            "simulation.max_steps=3",
+        ])
+        .args(["--out", "f"])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -323,7 +338,14 @@ fn refuses_to_replace_a_folder_that_is_not_an_output() {
     fs::create_dir(dir.path().join("mine")).unwrap();
     fs::write(dir.path().join("mine/notes.txt"), "keep").unwrap();
     let out = flexarm(dir.path())
-        .args(["run", "--model", "rr", "--end-time", "0.1", "--out", "mine"])
+        .args([
+            "run",
+            "--set",
+            "model.kind=rr",
+            "--set",
+            "simulation.end_time=0.1",
+        ])
+        .args(["--out", "mine"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -333,164 +355,57 @@ fn refuses_to_replace_a_folder_that_is_not_an_output() {
 }
 
 #[test]
-fn unknown_model() {
-    bad_input(&["--model", "rrr"], &["--model", "rrr"], &[]);
-}
-
-#[test]
-fn unknown_method() {
-    bad_input(
-        &["--method", "euler"],
-        &["--method = euler", "esdirk34"],
-        &[],
-    );
-}
-
-#[test]
-fn negative_end_time() {
-    bad_input(&["--end-time", "-1"], &["--end-time = -1", "> 0"], &[]);
-}
-
-#[test]
-fn output_dt_larger_than_end_time() {
-    bad_input(
-        &["--end-time", "0.1", "--output-dt", "0.5"],
-        &["--output-dt = 0.5", "--end-time"],
-        &[],
-    );
-}
-
-#[test]
-fn rtol_out_of_range() {
-    bad_input(&["--rtol", "2"], &["--rtol = 2", "< 1"], &[]);
-    bad_input(&["--rtol", "0"], &["--rtol = 0"], &[]);
-}
-
-#[test]
-fn zero_modes() {
-    bad_input(
-        &["--bending-modes", "0"],
-        &["--bending-modes = 0", "1 to 6"],
-        &[],
-    );
-}
-
-#[test]
-fn seven_modes() {
-    bad_input(
-        &["--torsion-modes", "7"],
-        &["--torsion-modes = 7", "1 to 6"],
-        &[],
-    );
-}
-
-#[test]
-fn negative_payload_mass() {
-    bad_input(
-        &["--payload-mass", "-1"],
-        &["--payload-mass = -1", ">= 0"],
-        &[],
-    );
-}
-
-#[test]
-fn nan_joint_angle() {
-    bad_input(&["--joints-deg", "nan", "0"], &["--joints-deg", "NaN"], &[]);
-}
-
-#[test]
-fn unknown_initial() {
-    bad_input(&["--initial", "bent"], &["--initial = bent", "static"], &[]);
-}
-
-#[test]
-fn missing_torque_table() {
-    bad_input(
-        &["--torque-table", "nope.csv"],
-        &["--torque-table = nope.csv", "cannot read"],
-        &[],
-    );
-}
-
-#[test]
-fn empty_torque_table() {
-    bad_input(
-        &["--torque-table", "empty.csv"],
-        &["empty.csv", "no rows"],
-        &[("empty.csv", "t,tau1,tau2\n")],
-    );
-}
-
-#[test]
-fn unsorted_torque_table() {
-    bad_input(
-        &["--torque-table", "u.csv"],
-        &["u.csv", "line 4", "increase"],
-        &[("u.csv", "t,tau1,tau2\n0,0,0\n1,1,1\n0.5,0,0\n")],
-    );
-}
-
-#[test]
-fn torque_table_with_a_bad_line() {
-    bad_input(
-        &["--torque-table", "b.csv"],
-        &["b.csv", "line 3", "`x`"],
-        &[("b.csv", "t,tau1,tau2\n0,0,0\n1,x,0\n")],
-    );
-}
-
-#[test]
-fn unwritable_output_folder() {
-    let dir = TempDir::new().unwrap();
-    let out = flexarm(dir.path())
-        .args(["run", "--model", "rr", "--end-time", "0.1"])
-        .args(["--out", "/proc/flexarm-x"])
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(!stderr.contains("panicked"));
-    assert!(stderr.contains("/proc/flexarm-x"), "{stderr}");
-    assert!(entries(dir.path()).is_empty());
-    assert!(!Path::new("/proc/flexarm-x").exists());
-}
-
-#[test]
-fn unknown_preset() {
-    bad_input(&["--preset", "hinds"], &["--preset = hinds", "thesis"], &[]);
-}
-
-#[test]
-fn unknown_family() {
-    bad_input(
-        &["--family", "pinned"],
-        &["--family = pinned", "clamped-free"],
-        &[],
-    );
-}
-
-#[test]
-fn bad_numbers_and_flags_are_usage_errors() {
-    bad_input(&["--end-time", "abc"], &["--end-time"], &[]);
-    bad_input(&["--no-such-flag"], &["--no-such-flag"], &[]);
-    bad_input(&["--atol", "-1"], &["--atol = -1"], &[]);
-    bad_input(&["--max-step", "0"], &["--max-step = 0"], &[]);
-    bad_input(
-        &["--damping-ratio", "-0.1"],
-        &["--damping-ratio = -0.1"],
-        &[],
-    );
-}
-
-#[test]
 fn modes_subcommand_still_works() {
     let dir = TempDir::new().unwrap();
     let out = flexarm(dir.path())
-        .args(["modes", "--model", "ttel", "--json"])
+        .args(["modes", "--set", "model.kind=ttel", "--json"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["model"], "ttel");
     assert!(entries(dir.path()).is_empty());
+}
+
+#[test]
+fn modes_with_a_preset_reports_the_checked_keys() {
+    let dir = TempDir::new().unwrap();
+    let out = flexarm(dir.path())
+        .args(["modes", "--preset", "thesis-original", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let links = v["links"].as_array().unwrap();
+    assert_eq!(links.len(), 2);
+    assert_eq!(
+        links[0]["length"], 1.0,
+        "thesis-original has the 1 m link 1"
+    );
+    for l in links {
+        for key in ["rhoA", "EI", "GJ", "rhoIp"] {
+            assert!(l[key].as_f64().is_some_and(|x| x > 0.0), "{key}");
+        }
+        for key in ["mass", "bending_inertia", "torsion_inertia"] {
+            assert!(l["tip_body"][key].as_f64().is_some(), "tip_body.{key}");
+        }
+        for field in ["bending", "torsion"] {
+            assert!(!l[field]["eigenvalues"].as_array().unwrap().is_empty());
+            assert!(!l[field]["omega_rad_s"].as_array().unwrap().is_empty());
+        }
+    }
+    assert!(!v["arm_locked"]["omega_rad_s"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+    let bad = flexarm(dir.path())
+        .args(["modes", "--preset", "bogus"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
 }

@@ -1,0 +1,271 @@
+//! Checking a complete scenario and turning it into a model, a controller, simulation
+//! options and an initial state. Every error is bad input (exit code 2) and reads
+//! `FILE: KEY = VALUE: what is allowed (unit)`, reusing the core's `ParamError` keys.
+
+use std::path::Path;
+
+use flexarm_core::integrate::{SolverOptions, MIN_RTOL};
+use flexarm_core::model::arm::ArmModel;
+use flexarm_core::model::spec::{ModelKind, ModelSpec, MAX_MODES};
+use flexarm_core::modes::ModeFamily;
+use flexarm_core::sim::{
+    initial_state, InitialFlex, InitialState, MethodChoice, SimOptions, TorqueTable,
+};
+
+use super::load::Loaded;
+use super::Scenario;
+use crate::control_build::{self, Built};
+use crate::error::CliError;
+
+/// Largest number of output samples a run may request (memory guard).
+pub const MAX_SAMPLES: f64 = 1e7;
+
+/// Everything a run needs, checked: nothing has been written yet.
+pub struct Resolved {
+    /// The model at the initial joint angles.
+    pub model: ArmModel,
+    /// Simulation options.
+    pub opts: SimOptions,
+    /// How the elastic coordinates start.
+    pub flex: InitialFlex,
+    /// The initial state.
+    pub init: InitialState,
+    /// The torque table, if `control.torque_table` names one.
+    pub table: Option<TorqueTable>,
+    /// The controller.
+    pub control: Built,
+}
+
+fn err(l: &Loaded, key: &str, value: impl std::fmt::Display, allowed: &str) -> CliError {
+    CliError::input(format!("{}: {key} = {value}: {allowed}", l.source_of(key)))
+}
+
+fn finite2(l: &Loaded, key: &str, v: [f64; 2]) -> Result<[f64; 2], CliError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(v.map(f64::to_radians))
+    } else {
+        Err(err(
+            l,
+            key,
+            format!("{v:?}"),
+            "must be two finite angles (deg)",
+        ))
+    }
+}
+
+/// Checks the model and arm sections and builds the model at `initial.joints_deg`.
+pub fn build_model(l: &Loaded) -> Result<ArmModel, CliError> {
+    let s: &Scenario = &l.scenario;
+    let m = &s.model;
+    let kind: ModelKind = m.kind.parse().map_err(|_| {
+        err(
+            l,
+            "model.kind",
+            format!("\"{}\"", m.kind),
+            "allowed are rr, tt, ttel, ttfel, tftfel",
+        )
+    })?;
+    let modes = |key: &str, n: i64| -> Result<usize, CliError> {
+        usize::try_from(n)
+            .ok()
+            .filter(|n| (1..=MAX_MODES).contains(n))
+            .ok_or_else(|| {
+                err(
+                    l,
+                    key,
+                    n,
+                    &format!("must be an integer from 1 to {MAX_MODES}"),
+                )
+            })
+    };
+    let bending_modes = modes("model.bending_modes", m.bending_modes)?;
+    let torsion_modes = modes("model.torsion_modes", m.torsion_modes)?;
+    let mode_family = match m.mode_family.as_str() {
+        "clamped-free" => ModeFamily::ClampedFree,
+        "clamped-loaded" => ModeFamily::ClampedLoaded,
+        other => {
+            return Err(err(
+                l,
+                "model.mode_family",
+                format!("\"{other}\""),
+                "allowed are clamped-free, clamped-loaded",
+            ))
+        }
+    };
+    if !(m.damping_ratio.is_finite() && m.damping_ratio >= 0.0) {
+        return Err(err(
+            l,
+            "model.damping_ratio",
+            m.damping_ratio,
+            "must be finite and >= 0 (dimensionless)",
+        ));
+    }
+    let params = s.arm().to_core(m.gravity);
+    params.validate().map_err(|e| {
+        let key = if e.key == "gravity" {
+            "model.gravity".to_string()
+        } else {
+            e.key.clone()
+        };
+        err(l, &key, &e.value, &e.allowed)
+    })?;
+    finite2(l, "trajectory.start_deg", s.trajectory.start_deg)?;
+    finite2(l, "trajectory.goal_deg", s.trajectory.goal_deg)?;
+    let joints = finite2(l, "initial.joints_deg", s.initial.joints_deg)?;
+    let spec = ModelSpec {
+        kind,
+        bending_modes,
+        torsion_modes,
+        mode_family,
+        damping_ratio: m.damping_ratio,
+    };
+    ArmModel::new(&params, &spec, joints).map_err(|e| CliError::input(format!("{}: {e}", l.label)))
+}
+
+/// Checks `[simulation]`.
+pub fn sim_options(l: &Loaded) -> Result<SimOptions, CliError> {
+    let s = &l.scenario.simulation;
+    let method: MethodChoice = s.method.parse().map_err(|_: String| {
+        err(
+            l,
+            "simulation.method",
+            format!("\"{}\"", s.method),
+            "allowed are auto, bdf, esdirk34, trbdf2, rk",
+        )
+    })?;
+    let (t, dt) = (s.end_time, s.output_dt);
+    if !(t.is_finite() && t > 0.0) {
+        return Err(err(
+            l,
+            "simulation.end_time",
+            t,
+            "must be finite and > 0 (s)",
+        ));
+    }
+    if !(dt.is_finite() && dt > 0.0 && dt <= t) {
+        let allowed = format!("must be > 0 and <= simulation.end_time ({t} s)");
+        return Err(err(l, "simulation.output_dt", dt, &allowed));
+    }
+    if t / dt > MAX_SAMPLES {
+        let allowed = format!(
+            "gives {:.3e} samples over {t} s; at most {MAX_SAMPLES:e} are allowed",
+            t / dt
+        );
+        return Err(err(l, "simulation.output_dt", dt, &allowed));
+    }
+    if !(s.rtol.is_finite() && (MIN_RTOL..1.0).contains(&s.rtol)) {
+        let allowed = format!("must be >= {MIN_RTOL:e} and < 1 (dimensionless)");
+        return Err(err(l, "simulation.rtol", s.rtol, &allowed));
+    }
+    if !(s.atol.is_finite() && s.atol > 0.0) {
+        return Err(err(
+            l,
+            "simulation.atol",
+            s.atol,
+            "must be finite and > 0 (state units)",
+        ));
+    }
+    let max_step = if s.max_step == f64::INFINITY {
+        None
+    } else if s.max_step.is_finite() && s.max_step > 0.0 {
+        Some(s.max_step)
+    } else {
+        return Err(err(
+            l,
+            "simulation.max_step",
+            s.max_step,
+            "must be > 0 (s), or inf for unlimited",
+        ));
+    };
+    let max_steps = usize::try_from(s.max_steps)
+        .ok()
+        .filter(|n| *n >= 1)
+        .ok_or_else(|| {
+            err(
+                l,
+                "simulation.max_steps",
+                s.max_steps,
+                "must be an integer >= 1",
+            )
+        })?;
+    let opts = SimOptions {
+        end_time: t,
+        output_dt: dt,
+        method,
+        solver: SolverOptions {
+            rtol: s.rtol,
+            atol: s.atol,
+            max_step,
+            max_steps,
+            ..SolverOptions::default()
+        },
+    };
+    // Backstops: the core's own checks (should never fire after the ones above).
+    opts.validate()
+        .map_err(|e| CliError::input(format!("{}: simulation: {e}", l.label)))?;
+    opts.solver
+        .validate()
+        .map_err(|e| CliError::input(format!("{}: simulation: {e}", l.label)))?;
+    Ok(opts)
+}
+
+/// Reads and parses a torque table file (bad input names the key, the file and the line).
+pub fn read_table(l: &Loaded, path: &Path) -> Result<TorqueTable, CliError> {
+    let head = format!(
+        "{}: control.torque_table = \"{}\"",
+        l.source_of("control.torque_table"),
+        path.display()
+    );
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("{head}: cannot read: {e}")))?;
+    TorqueTable::parse(&text).map_err(|e| {
+        if e.line == 0 {
+            CliError::input(format!("{head}: {e}"))
+        } else {
+            CliError::input(format!("{head}, line {}: {}", e.line, e.message))
+        }
+    })
+}
+
+/// Checks a complete scenario and builds everything a run needs.
+pub fn build(l: &Loaded) -> Result<Resolved, CliError> {
+    let s = &l.scenario;
+    let model = build_model(l)?;
+    let mut opts = sim_options(l)?;
+    let flex = match s.initial.flex.as_str() {
+        "static" => InitialFlex::Static,
+        "undeformed" => InitialFlex::Undeformed,
+        other => {
+            return Err(err(
+                l,
+                "initial.flex",
+                format!("\"{other}\""),
+                "allowed are static, undeformed",
+            ))
+        }
+    };
+    let table = if s.control.torque_table.is_empty() {
+        None
+    } else {
+        Some(read_table(l, Path::new(&s.control.torque_table))?)
+    };
+    let control =
+        control_build::build(&s.control, &s.trajectory, &model, table.as_ref(), &l.label)?;
+    if let Some(period) = control.sample_period {
+        opts.solver.max_step = Some(opts.solver.max_step.map_or(period, |h| h.min(period)));
+    }
+    let init = initial_state(&model, &flex, [0.0; 2]).map_err(|e| {
+        CliError::input(format!(
+            "{}: initial.flex = \"{}\": {e}",
+            l.label, s.initial.flex
+        ))
+    })?;
+    Ok(Resolved {
+        model,
+        opts,
+        flex,
+        init,
+        table,
+        control,
+    })
+}

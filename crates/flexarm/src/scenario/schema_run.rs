@@ -1,0 +1,97 @@
+//! The run half of the scenario schema: controller, reference move, initial state,
+//! integration and outputs. Defaults quoted are those of the built-in default scenario.
+//!
+//! TOML has no null, so optional settings have an explicit "off" value:
+//! `control.sample_rate = 0` (continuous), `control.torque_table = ""` (none),
+//! `simulation.max_step = inf` (unlimited), `control.gains = "pole"` (kp, kv unused).
+
+use serde::{Deserialize, Serialize};
+
+/// `[control]`: what drives the joints.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSection {
+    /// `control.actuator`: servo (geared DC motor with voltage and torque limits) or ideal
+    /// (the commanded joint torque is applied). Default `servo`.
+    pub actuator: String,
+    /// `control.kind`: ijc, ijc-gravity, nonlinear, computed-torque, ffc, open-loop
+    /// (needs `torque_table`) or none (passive; applies `torque_table` if one is given).
+    /// Default `ijc`.
+    pub kind: String,
+    /// `control.gains`: pole (designed from `pole`) or given (`kp`, `kv`). Default `pole`.
+    pub gains: String,
+    /// `control.pole`: closed-loop double pole P of each rigid joint (rad/s, > 0). Default 100.
+    pub pole: f64,
+    /// `control.kp`: given proportional gains of joints 1, 2 (V/rad servo, N m/rad ideal);
+    /// used only with `gains = "given"`. Default [0, 0].
+    pub kp: [f64; 2],
+    /// `control.kv`: given rate gains (V s/rad servo, N m s/rad ideal); used only with
+    /// `gains = "given"`. Default [0, 0].
+    pub kv: [f64; 2],
+    /// `control.ffc_gains`: FFC gains, 2 rows of 2(n-2) numbers flattened, row 1 then row 2,
+    /// each the elastic coordinates then their rates; only for `kind = "ffc"`. Default [].
+    pub ffc_gains: Vec<f64>,
+    /// `control.sample_rate`: digital controller with zero-order hold at this rate (Hz,
+    /// >= 0); 0 = continuous. Default 0.
+    pub sample_rate: f64,
+    /// `control.torque_table`: CSV file `t,tau1,tau2` (s, N m, N m), linear between rows,
+    /// zero outside; a relative path is relative to the scenario file's folder; "" = none.
+    /// Default "".
+    pub torque_table: String,
+}
+
+/// `[trajectory]`: the reference move (rest to rest; start = goal holds a pose).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySection {
+    /// `trajectory.profile`: ramp, bang-bang or quintic. Default `ramp`.
+    pub profile: String,
+    /// `trajectory.start_deg`: joint angles at the start (deg). Default [15, 15].
+    pub start_deg: [f64; 2],
+    /// `trajectory.goal_deg`: joint angles at the goal (deg). Default [45, 45].
+    pub goal_deg: [f64; 2],
+    /// `trajectory.duration`: duration of the move (s, > 0). Default 1.
+    pub duration: f64,
+}
+
+/// `[initial]`: the state at t = 0 (the arm is released at rest).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSection {
+    /// `initial.flex`: static (equilibrium under gravity, joints held) or undeformed.
+    /// Default `static`.
+    pub flex: String,
+    /// `initial.joints_deg`: initial joint angles (deg). Default: `trajectory.start_deg`.
+    pub joints_deg: [f64; 2],
+}
+
+/// `[simulation]`: time span and integrator.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// `simulation.end_time` (s, > 0). Default 4.
+    pub end_time: f64,
+    /// `simulation.output_dt`: output sample interval (s, > 0, <= end_time). Default 0.002.
+    pub output_dt: f64,
+    /// `simulation.method`: auto, bdf, esdirk34, trbdf2 (stiff) or rk (explicit); auto picks
+    /// rk or esdirk34 from the stiffness. Default `auto`.
+    pub method: String,
+    /// `simulation.rtol`: relative tolerance (1e-13 <= rtol < 1). Default 1e-6.
+    pub rtol: f64,
+    /// `simulation.atol`: absolute tolerance (state units, > 0). Default 1e-8.
+    pub atol: f64,
+    /// `simulation.max_step`: largest step (s, > 0); inf = unlimited. Default inf.
+    pub max_step: f64,
+    /// `simulation.max_steps`: most accepted steps before the run fails (>= 1). Default 100000.
+    pub max_steps: i64,
+}
+
+/// `[outputs]`: what is written besides `timeseries.csv`, `summary.json`, `scenario.toml`.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputsSection {
+    /// `outputs.format`: csv, or parquet (also writes `timeseries.parquet`). Default `csv`.
+    pub format: String,
+    /// `outputs.plots`: write `plots/*.png`. Default true.
+    pub plots: bool,
+}
