@@ -165,7 +165,7 @@ fn ensure_font() {
     });
 }
 
-/// Draws `charts` into a PNG of `size` = (width, height) pixels at `path`, laid out in
+/// Draws `charts` into a PNG (or, for a `.svg` path, an SVG) of `size` = (width, height) pixels at `path`, laid out in
 /// `columns` columns (rows as needed), under an overall `title` (empty for none).
 pub fn line_charts(
     path: impl AsRef<Path>,
@@ -178,7 +178,34 @@ pub fn line_charts(
         return Err(PlotError("no chart to draw".into()));
     }
     ensure_font();
-    let root = BitMapBackend::new(path.as_ref(), size).into_drawing_area();
+    let path = path.as_ref();
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+    {
+        draw_all(
+            SVGBackend::new(path, size).into_drawing_area(),
+            title,
+            charts,
+            columns,
+        )
+    } else {
+        draw_all(
+            BitMapBackend::new(path, size).into_drawing_area(),
+            title,
+            charts,
+            columns,
+        )
+    }
+}
+
+/// Draws the charts on any plotters backend (PNG bitmap or SVG).
+fn draw_all<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    charts: &[Chart],
+    columns: usize,
+) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(err)?;
     let body = if title.is_empty() {
         root.clone()
@@ -229,8 +256,8 @@ fn axis_range(values: impl Iterator<Item = f64>, scale: Scale) -> Range<f64> {
     }
 }
 
-fn draw_chart(
-    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
     chart: &Chart,
 ) -> Result<(), PlotError> {
     let pts = || chart.series.iter().flat_map(|s| s.points.iter());
@@ -245,8 +272,8 @@ fn draw_chart(
     }
 }
 
-fn draw_in<X, Y>(
-    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+fn draw_in<DB: DrawingBackend, X, Y>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
     chart: &Chart,
     xr: X,
     yr: Y,

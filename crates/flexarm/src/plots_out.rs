@@ -27,8 +27,8 @@ fn series(samples: &[Sample], label: &str, scale: f64, f: impl Fn(&Sample) -> f6
     )
 }
 
-/// Draws the four plots of a run into `dir/plots/`.
-pub fn write_plots(dir: &Path, samples: &[Sample]) -> Result<(), CliError> {
+/// Draws the four plots of a run into `dir/plots/` as PNG and, with `svg`, also as SVG.
+pub fn write_plots(dir: &Path, samples: &[Sample], svg: bool) -> Result<(), CliError> {
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots)
         .map_err(|e| CliError::failure(format!("{}: {e}", plots.display())))?;
@@ -60,14 +60,16 @@ pub fn write_plots(dir: &Path, samples: &[Sample]) -> Result<(), CliError> {
     }
     let cols = first.len();
     let draw = |name: &str, charts: &[Chart], columns: usize| {
-        line_charts(
-            dir.join(name),
-            (1600, 700 * charts.len().div_ceil(columns) as u32),
-            "",
-            charts,
-            columns,
-        )
-        .map_err(|e| CliError::failure(format!("{name}: {e}")))
+        let size = (1600, 700 * charts.len().div_ceil(columns) as u32);
+        let mut names = vec![name.to_string()];
+        if svg {
+            names.push(name.replace(".png", ".svg"));
+        }
+        for file in names {
+            line_charts(dir.join(&file), size, "", charts, columns)
+                .map_err(|e| CliError::failure(format!("{file}: {e}")))?;
+        }
+        Ok::<(), CliError>(())
     };
     draw(PLOTS[0], &first, cols)?;
     let tips = [

@@ -286,6 +286,9 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
     }
     if l.scenario.outputs.plots {
         files.extend(PLOTS.iter().map(|s| s.to_string()));
+        if l.scenario.outputs.svg {
+            files.extend(PLOTS.iter().map(|s| s.replace(".png", ".svg")));
+        }
     }
     let s = summary(&p, &l, &hash, files, &result);
     let json = serde_json::to_string_pretty(&s)
@@ -298,7 +301,7 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
     }
     folder.write(SUMMARY, (json + "\n").as_bytes())?;
     if l.scenario.outputs.plots {
-        write_plots(folder.staging(), &result.samples)?;
+        write_plots(folder.staging(), &result.samples, l.scenario.outputs.svg)?;
     }
     let out = folder.target().to_path_buf();
     folder.commit()?;

@@ -409,3 +409,42 @@ fn modes_with_a_preset_reports_the_checked_keys() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn svg_plots_are_written_when_asked() {
+    let dir = TempDir::new().unwrap();
+    let out = flexarm(dir.path())
+        .args([
+            "run",
+            "--set",
+            "outputs.svg=true",
+            "--set",
+            "simulation.end_time=0.3",
+            "--out",
+            "s",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let plots = dir.path().join("s/plots");
+    for name in ["joints", "tips", "end_effector", "drives"] {
+        let svg = fs::read_to_string(plots.join(format!("{name}.svg"))).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("time t (s)"),
+            "{name}.svg"
+        );
+        assert!(plots.join(format!("{name}.png")).exists());
+    }
+    let s = read_json(&dir.path().join("s/summary.json"));
+    assert!(s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|f| f == "plots/joints.svg"));
+}

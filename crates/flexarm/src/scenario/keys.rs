@@ -335,6 +335,10 @@ pub const KEYS: &[Key] = &[
         path: "outputs.plots",
         doc: "write plots/*.png (true or false)",
     },
+    Key {
+        path: "outputs.svg",
+        doc: "also write each plot as plots/*.svg (true or false)",
+    },
 ];
 
 /// The documentation of `path`, if it is a key.

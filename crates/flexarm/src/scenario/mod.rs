@@ -116,6 +116,7 @@ impl Scenario {
             outputs: OutputsSection {
                 format: "csv".into(),
                 plots: true,
+                svg: false,
             },
         })
     }

@@ -94,4 +94,6 @@ pub struct OutputsSection {
     pub format: String,
     /// `outputs.plots`: write `plots/*.png`. Default true.
     pub plots: bool,
+    /// `outputs.svg`: also write each plot as `plots/*.svg` (needs `outputs.plots`). Default false.
+    pub svg: bool,
 }
