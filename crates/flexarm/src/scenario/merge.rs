@@ -67,7 +67,9 @@ fn children(prefix: &str) -> String {
             Some(rest.split('.').next().unwrap_or(rest))
         })
         .collect();
-    v.dedup();
+    // first occurrence of each name, in schema order
+    let mut seen = std::collections::HashSet::new();
+    v.retain(|name| seen.insert(*name));
     v.join(", ")
 }
 
