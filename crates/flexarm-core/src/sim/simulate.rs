@@ -186,9 +186,12 @@ pub fn simulate<C: Controller + ?Sized>(
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let mut ws = d.workspace();
     let (mut samples, mut states) = (Vec::new(), Vec::new());
+    let mut max_kinetic = 0.0_f64;
     let observer = |t: f64, x: &[f64]| {
         let (q, qd) = x.split_at(n);
         let o = d.observe(q);
+        let energy = d.energy(q, qd, &mut ws);
+        max_kinetic = max_kinetic.max(energy.kinetic);
         let [r_angle, r_rate] = controller.reference_at(t).unwrap_or([[f64::NAN; 2]; 2]);
         let drives = controller.drives(t, q, qd);
         let per_joint =
@@ -203,7 +206,7 @@ pub fn simulate<C: Controller + ?Sized>(
             ee: o.end_effector.into(),
             ee_dev: o.deviation(),
             tau: controller.torques(t, q, qd),
-            energy: d.energy(q, qd, &mut ws).total(),
+            energy: energy.total(),
             theta_ref: r_angle,
             dtheta_ref: r_rate,
             voltage: per_joint(|a| a.voltage),
@@ -222,7 +225,7 @@ pub fn simulate<C: Controller + ?Sized>(
         observer,
     )
     .map_err(SimError::Integrate)?;
-    let energy = energy_drift(model, &samples, &states);
+    let energy = energy_drift(&samples, max_kinetic);
     let status = match report.status {
         Status::Failed { time, reason } => match system.last_failure() {
             Some((at, why)) => Status::Failed {
@@ -245,14 +248,11 @@ pub fn simulate<C: Controller + ?Sized>(
     })
 }
 
-fn energy_drift(model: &ArmModel, samples: &[Sample], states: &[Vec<f64>]) -> EnergyDrift {
-    let n = model.dof();
-    let mut ws = model.dynamics.workspace();
+/// Drift of the sampled total energy, relative to the larger of |E(0)| and the largest
+/// kinetic energy of the run (`max_kinetic`, J).
+fn energy_drift(samples: &[Sample], max_kinetic: f64) -> EnergyDrift {
     let e0 = samples.first().map_or(0.0, |s| s.energy);
-    let mut scale = e0.abs().max(1e-12);
-    for x in states {
-        scale = scale.max(model.dynamics.energy(&x[..n], &x[n..], &mut ws).kinetic);
-    }
+    let scale = e0.abs().max(1e-12).max(max_kinetic);
     let dev = samples
         .iter()
         .fold(0.0_f64, |a, s| a.max((s.energy - e0).abs()));
