@@ -13,7 +13,8 @@ use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
 use flexarm_core::params::{presets, ArmParams, Payload};
 use flexarm_core::sim::{
-    initial_state, simulate, InitialFlex, MethodChoice, Passive, SimOptions, SimResult,
+    initial_state, simulate, static_configuration, InitialFlex, MethodChoice, Passive, SimOptions,
+    SimResult,
 };
 use nalgebra::Matrix3;
 
@@ -288,4 +289,34 @@ fn structural_damping_gives_the_logarithmic_decrement_of_its_ratio() {
         (measured - expected).abs() < 0.1 * expected,
         "{measured} vs {expected}"
     );
+}
+
+#[test]
+fn static_configuration_balances_gravity_at_any_joint_angles() {
+    let p = presets::thesis();
+    let model = ArmModel::new(&p, &ModelSpec::new(ModelKind::Tftfel), [0.26, 0.26]).unwrap();
+    // At the model's own joints it is the static initial state.
+    let init = initial_state(&model, &InitialFlex::Static, [0.0; 2]).unwrap();
+    let (q, residual) = static_configuration(&model, [0.26, 0.26]).unwrap();
+    assert!(residual < 1e-9, "residual {residual}");
+    for (a, b) in q.iter().zip(&init.q) {
+        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    // Elsewhere the elastic rows of dV/dq vanish and the sag follows gravity: the arm
+    // held vertical (90/0 deg) bends link 2 only through the eccentric payload's moment,
+    // 0.19 mm against 1.84 mm held horizontal (0/0 deg).
+    let (qv, rv) = static_configuration(&model, [std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+    let (qh, rh) = static_configuration(&model, [0.0, 0.0]).unwrap();
+    // Residuals in N (gravity loads here are ~100 N): 1.2e-7 and 2.8e-14 measured.
+    assert!(rv < 1e-6 && rh < 1e-6, "residuals {rv:e}, {rh:e}");
+    let (gv, _) = model.dynamics.elastic_potential_derivatives(&qv);
+    assert!(gv.norm() < 1e-6);
+    let tip = |q: &[f64]| model.dynamics.observe(q).tip_deflection[1].abs();
+    assert!(
+        tip(&qv) < 0.2 * tip(&qh) && tip(&qh) > 1e-3,
+        "{} vs {}",
+        tip(&qv),
+        tip(&qh)
+    );
+    assert!(static_configuration(&model, [f64::NAN, 0.0]).is_err());
 }

@@ -93,6 +93,28 @@ pub fn initial_state(
     })
 }
 
+/// Static equilibrium under gravity with the joints held at `joints` (rad): the full q
+/// (joint angles, then the elastic coordinates that balance gravity) and the norm of the
+/// elastic generalized force left (SI).
+///
+/// The model's shapes stay those built at its initial joints; only the configuration
+/// changes. Used to measure vibration about the resting shape at a move's goal.
+pub fn static_configuration(
+    model: &ArmModel,
+    joints: [f64; 2],
+) -> Result<(Vec<f64>, f64), InitialError> {
+    if joints.iter().any(|x| !x.is_finite()) {
+        return Err(InitialError::NonFinite);
+    }
+    let mut q = vec![0.0; model.dof()];
+    q[..2].copy_from_slice(&joints);
+    let (residual, _) = static_equilibrium(model, &mut q)?;
+    if q.iter().any(|x| !x.is_finite()) {
+        return Err(InitialError::NonFinite);
+    }
+    Ok((q, residual))
+}
+
 /// Newton's method on the elastic rows of dV/dq (gravity + strain) with the joints
 /// fixed; the Hessian comes from dual numbers. Returns the final residual norm and
 /// the number of iterations.

@@ -13,7 +13,7 @@ mod torque_table;
 
 pub use arm_system::ArmSystem;
 pub use controller::{Controller, OpenLoop, Passive};
-pub use initial::{initial_state, InitialError, InitialFlex, InitialState};
+pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::Sample;
 pub use simulate::{
     auto_method, simulate, EnergyDrift, MethodChoice, SimError, SimOptions, SimResult,
