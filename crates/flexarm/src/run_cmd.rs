@@ -254,34 +254,32 @@ pub fn sha256_hex(text: &str) -> String {
         .collect()
 }
 
-/// Runs `flexarm run` (or the default job).
-pub fn run(req: &RunRequest) -> Result<(), CliError> {
-    let l = scenario::load(req.file, req.sets)?;
-    let p = scenario::build(&l)?;
-    let format = l.scenario.outputs.format.as_str();
-    if !matches!(format, "csv" | "parquet") {
-        return Err(CliError::input(format!(
-            "{}: outputs.format = \"{format}\": allowed are csv, parquet",
-            l.source_of("outputs.format")
-        )));
-    }
-    let text = scenario::commented(
-        &l.scenario,
-        &format!(
-            "Resolved flexarm scenario (flexarm {}): every key spelled out.\n\
-             `flexarm run scenario.toml` reproduces this run bit for bit.",
-            env!("CARGO_PKG_VERSION")
-        ),
-    );
-    let hash = sha256_hex(&text);
-    // Bad `--out` is still bad input (exit 2) and is found before the simulation runs.
-    let folder = OutputFolder::prepare(&req.out)?;
-    let progress = Progress::start(req.quiet);
-    let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts);
-    progress.finish();
-    let result = result.map_err(|e| CliError::input(e.to_string()))?;
+/// A checked scenario, ready to simulate.
+pub struct Prepared {
+    /// The scenario as read.
+    pub loaded: Loaded,
+    /// Its model, controller and options.
+    pub resolved: Resolved,
+    /// The resolved scenario as commented TOML (`scenario.toml`).
+    pub text: String,
+    /// SHA-256 of `text`.
+    pub hash: String,
+}
+
+/// A simulated scenario, before anything is written.
+pub struct Outcome {
+    /// The scenario, model and options it ran.
+    pub prepared: Prepared,
+    /// The samples, statistics and status.
+    pub result: SimResult,
+    /// What `summary.json` holds.
+    pub summary: RunSummary,
+}
+
+/// Files a run of `l` writes, in the order `summary.json` lists them.
+fn output_files(l: &Loaded) -> Vec<String> {
     let mut files: Vec<String> = vec![TIMESERIES.into(), SUMMARY.into(), SCENARIO.into()];
-    if format == "parquet" {
+    if l.scenario.outputs.format == "parquet" {
         files.push(PARQUET.into());
     }
     if l.scenario.outputs.plots {
@@ -290,12 +288,68 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
             files.extend(PLOTS.iter().map(|s| s.replace(".png", ".svg")));
         }
     }
-    let s = summary(&p, &l, &hash, files, &result);
-    let json = serde_json::to_string_pretty(&s)
+    files
+}
+
+/// Checks and builds a loaded scenario; every error here is bad input (exit code 2).
+pub fn prepare(loaded: Loaded) -> Result<Prepared, CliError> {
+    let resolved = scenario::build(&loaded)?;
+    let format = loaded.scenario.outputs.format.as_str();
+    if !matches!(format, "csv" | "parquet") {
+        return Err(CliError::input(format!(
+            "{}: outputs.format = \"{format}\": allowed are csv, parquet",
+            loaded.source_of("outputs.format")
+        )));
+    }
+    let text = scenario::commented(
+        &loaded.scenario,
+        &format!(
+            "Resolved flexarm scenario (flexarm {}): every key spelled out.\n\
+             `flexarm run scenario.toml` reproduces this run bit for bit.",
+            env!("CARGO_PKG_VERSION")
+        ),
+    );
+    let hash = sha256_hex(&text);
+    Ok(Prepared {
+        loaded,
+        resolved,
+        text,
+        hash,
+    })
+}
+
+impl Prepared {
+    /// Simulates in memory (nothing is written). A failed simulation is not an error:
+    /// it comes back with `summary.status = "failed"` and the samples computed until then.
+    pub fn simulate(self, quiet: bool) -> Result<Outcome, CliError> {
+        let p = &self.resolved;
+        let progress = Progress::start(quiet);
+        let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts);
+        progress.finish();
+        let result = result.map_err(|e| CliError::input(e.to_string()))?;
+        let files = output_files(&self.loaded);
+        let summary = summary(p, &self.loaded, &self.hash, files, &result);
+        Ok(Outcome {
+            prepared: self,
+            result,
+            summary,
+        })
+    }
+}
+
+/// Runs `flexarm run` (or the default job).
+pub fn run(req: &RunRequest) -> Result<(), CliError> {
+    let l = scenario::load(req.file, req.sets)?;
+    // A bad `--out` is bad input too (exit 2), found before the simulation runs.
+    let prepared = prepare(l)?;
+    let folder = OutputFolder::prepare(&req.out)?;
+    let o = prepared.simulate(req.quiet)?;
+    let (l, s, result) = (&o.prepared.loaded, &o.summary, &o.result);
+    let json = serde_json::to_string_pretty(s)
         .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
     folder.write(TIMESERIES, timeseries_csv(&result.samples).as_bytes())?;
-    folder.write(SCENARIO, text.as_bytes())?;
-    if format == "parquet" {
+    folder.write(SCENARIO, o.prepared.text.as_bytes())?;
+    if l.scenario.outputs.format == "parquet" {
         let bytes = crate::parquet_out::timeseries_parquet(&result.samples)?;
         folder.write(PARQUET, &bytes)?;
     }
@@ -306,9 +360,9 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
     let out = folder.target().to_path_buf();
     folder.commit()?;
     if !req.quiet {
-        print!("{}", screen(&s, &result, &out));
+        print!("{}", screen(s, result, &out));
     }
-    match s.failure {
+    match &s.failure {
         None => Ok(()),
         Some(f) => Err(CliError::failure(format!(
             "simulation failed at t = {} s: {}; partial outputs ({} samples, up to t = {} s) written to {}",

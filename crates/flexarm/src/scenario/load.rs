@@ -1,5 +1,5 @@
 //! Reading a scenario: preset, then the file, then each `--set`, giving a complete
-//! [`Scenario`] (not yet checked; see [`super::build`]).
+//! [`Scenario`] (not yet checked; see [`super::build()`]).
 
 use std::path::{Path, PathBuf};
 

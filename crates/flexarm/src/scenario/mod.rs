@@ -3,7 +3,7 @@
 //!
 //! Resolution order: the preset (`preset = "thesis"`, the default) gives every key; the
 //! file overrides some; each `--set KEY=VALUE` overrides one more; then the result is
-//! checked ([`build`]) and turned into a model, controller and options. The resolved
+//! checked ([`build()`]) and turned into a model, controller and options. The resolved
 //! [`Scenario`] has every key spelled out and is written as `scenario.toml` with each run.
 
 mod build;

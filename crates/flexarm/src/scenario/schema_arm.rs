@@ -1,6 +1,6 @@
 //! The physical half of the scenario schema: model structure, links, payload, hubs and
 //! motors. Every field is required in the resolved form; a scenario file gives only the
-//! fields it changes and the rest come from the preset (see [`super::load`]).
+//! fields it changes and the rest come from the preset (see [`super::load()`]).
 //!
 //! Units are SI throughout (m, kg, s, Pa, N m, V, A, ohm); the defaults quoted are those
 //! of the `thesis` preset (`flexarm_core::params::presets::thesis`).
