@@ -30,7 +30,7 @@ const MAX_MARKED_POINTS: usize = 60;
 const FONT: &str = "sans-serif";
 
 /// Line colours, cycled by [`Series::color`].
-const COLORS: [RGBColor; 8] = [
+const COLORS: [RGBColor; 10] = [
     RGBColor(0, 90, 200),
     RGBColor(220, 50, 32),
     RGBColor(0, 150, 60),
@@ -39,6 +39,8 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(0, 160, 170),
     RGBColor(120, 80, 40),
     RGBColor(90, 90, 90),
+    RGBColor(200, 0, 120),
+    RGBColor(120, 140, 0),
 ];
 
 /// Axis scale.
@@ -263,12 +265,21 @@ fn draw_chart<DB: DrawingBackend>(
     let pts = || chart.series.iter().flat_map(|s| s.points.iter());
     let xr = axis_range(pts().map(|p| p.0), chart.x_scale);
     let yr = axis_range(pts().map(|p| p.1), chart.y_scale);
+    // Linear axes only: a log axis has no round-off zero.
+    let span = |r: &Range<f64>, s: Scale| {
+        if s == Scale::Linear {
+            r.end - r.start
+        } else {
+            0.0
+        }
+    };
+    let spans = (span(&xr, chart.x_scale), span(&yr, chart.y_scale));
     use Scale::{Linear, Log};
     match (chart.x_scale, chart.y_scale) {
-        (Linear, Linear) => draw_in(area, chart, xr, yr),
-        (Linear, Log) => draw_in(area, chart, xr, yr.log_scale()),
-        (Log, Linear) => draw_in(area, chart, xr.log_scale(), yr),
-        (Log, Log) => draw_in(area, chart, xr.log_scale(), yr.log_scale()),
+        (Linear, Linear) => draw_in(area, chart, xr, yr, spans),
+        (Linear, Log) => draw_in(area, chart, xr, yr.log_scale(), spans),
+        (Log, Linear) => draw_in(area, chart, xr.log_scale(), yr, spans),
+        (Log, Log) => draw_in(area, chart, xr.log_scale(), yr.log_scale(), spans),
     }
 }
 
@@ -277,6 +288,7 @@ fn draw_in<DB: DrawingBackend, X, Y>(
     chart: &Chart,
     xr: X,
     yr: Y,
+    spans: (f64, f64),
 ) -> Result<(), PlotError>
 where
     X: AsRangedCoord<Value = f64>,
@@ -298,8 +310,8 @@ where
         .label_style((FONT, 18))
         .x_labels(8)
         .y_labels(8)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(*v, spans.0))
+        .y_label_formatter(&|v| tick(*v, spans.1))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(200, 200, 200))
         .draw()
@@ -348,10 +360,11 @@ where
         .map_err(err)
 }
 
-/// Compact tick label: plain for 0.01..1e4, otherwise `1e-3` style.
-fn tick(v: f64) -> String {
+/// Compact tick label: plain for 0.01..1e4, otherwise `1e-3` style; a tick within
+/// round-off of zero on an axis spanning `span` (a linear axis's -5.6e-17) is `0`.
+fn tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a == 0.0 || a < 1e-9 * span.abs() {
         "0".into()
     } else if (1e-2..1e4).contains(&a) {
         let s = format!("{v:.3}");
