@@ -2,8 +2,13 @@
 //!
 //! `flexarm` with no arguments runs the built-in default scenario (the thesis arm,
 //! TFTFEL, 1 kg eccentric payload, ramp 15 / 15 -> 45 / 45 deg in 1 s by individual joint
-//! control, 4 s) into `flexarm-out/default`. Subcommands: `run` a scenario file, `modes`
-//! of a scenario's model, print the default `scenario`. See `flexarm --help`.
+//! control, 4 s) into `flexarm-out/default`. Subcommands: `run` a scenario file, `sweep`
+//! it over a grid of key values (parallel, resumable), `modes` of a scenario's model, print the default
+//! `scenario`. See `flexarm --help`.
+//!
+//! Layout: `scenario/` reads and checks scenario files; `run_cmd` simulates one
+//! ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`]) and writes it; `sweep/` composes
+//! those in-memory runs; `plot` draws every figure.
 
 mod control_build;
 mod error;
@@ -17,6 +22,7 @@ mod progress;
 mod run_cmd;
 mod run_summary;
 mod scenario;
+mod sweep;
 
 use std::path::PathBuf;
 
@@ -88,6 +94,16 @@ Keys and units: docs/scenarios.md. Exit codes: 0 success, 2 bad input, 1 simulat
         #[arg(long)]
         json: bool,
     },
+    /// Run a scenario at every point of a grid of key values (in parallel); write results.csv
+    /// and one plot per metric. Rerunning the same command resumes.
+    #[command(
+        after_help = "Examples:\n  flexarm sweep --vary payload.mass=1,3,5 --out sweeps/mass\n  \
+flexarm sweep scenarios/centred_payload.toml --vary control.pole=50:150:25 \\\n    --vary model.damping_ratio=0,0.02 --jobs 2 --out sweeps/pole\n\n\
+SPEC is a comma-separated list of TOML values (1,3,5 or rk,bdf) or an inclusive range \
+START:STOP:STEP. Keys: docs/scenarios.md. Exit codes: 0 every run complete, 1 some run \
+failed (recorded in results.csv), 2 bad input."
+    )]
+    Sweep(sweep::SweepArgs),
     /// Print the default scenario as commented TOML, a starting point for your own.
     #[command(after_help = "Example:\n  flexarm scenario > mine.toml && flexarm run mine.toml")]
     Scenario,
@@ -138,6 +154,7 @@ fn main() {
             all.extend(sets.iter().cloned());
             modes(scenario.as_deref(), &all, *json)
         }
+        Some(Command::Sweep(args)) => sweep::run(args),
         Some(Command::Scenario) => {
             print!("{}", scenario::default_scenario_text());
             Ok(())
