@@ -3,12 +3,13 @@
 //! `flexarm` with no arguments runs the built-in default scenario (the thesis arm,
 //! TFTFEL, 1 kg eccentric payload, ramp 15 / 15 -> 45 / 45 deg in 1 s by individual joint
 //! control, 4 s) into `flexarm-out/default`. Subcommands: `run` a scenario file, `sweep`
-//! it over a grid of key values (parallel, resumable), `modes` of a scenario's model, print the default
+//! it over a grid of key values (parallel, resumable), `study thesis` (chapter 5 of the
+//! thesis as a report with figures), `modes` of a scenario's model, print the default
 //! `scenario`. See `flexarm --help`.
 //!
 //! Layout: `scenario/` reads and checks scenario files; `run_cmd` simulates one
-//! ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`]) and writes it; `sweep/` composes
-//! those in-memory runs; `plot` draws every figure.
+//! ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`]) and writes it; `sweep/` and
+//! `study/` compose those in-memory runs; `plot` draws every figure.
 
 mod control_build;
 mod error;
@@ -22,6 +23,7 @@ mod progress;
 mod run_cmd;
 mod run_summary;
 mod scenario;
+mod study;
 mod sweep;
 
 use std::path::PathBuf;
@@ -104,6 +106,12 @@ START:STOP:STEP. Keys: docs/scenarios.md. Exit codes: 0 every run complete, 1 so
 failed (recorded in results.csv), 2 bad input."
     )]
     Sweep(sweep::SweepArgs),
+    /// Reproduce a published case study as a report with figures.
+    #[command(
+        after_help = "Example:\n  flexarm study thesis --out study-out/thesis\n  \
+flexarm study thesis --quick   # reduced set, well under a minute"
+    )]
+    Study(study::StudyArgs),
     /// Print the default scenario as commented TOML, a starting point for your own.
     #[command(after_help = "Example:\n  flexarm scenario > mine.toml && flexarm run mine.toml")]
     Scenario,
@@ -155,6 +163,7 @@ fn main() {
             modes(scenario.as_deref(), &all, *json)
         }
         Some(Command::Sweep(args)) => sweep::run(args),
+        Some(Command::Study(args)) => study::run(args),
         Some(Command::Scenario) => {
             print!("{}", scenario::default_scenario_text());
             Ok(())
