@@ -224,102 +224,10 @@ fn table_of(lines: &[String]) -> Vec<Vec<String>> {
     lines.iter().map(|l| fields(l)).collect()
 }
 
-/// A JSON value whose numbers are kept as their text. (serde_json's default float parser
-/// is not exactly round-trip, so summary.json is read with this to compare exact digits.)
-#[derive(Debug)]
-enum Json {
-    Null,
-    /// A number, true or false, as written.
-    Scalar(String),
-    Str(String),
-    Arr(Vec<Json>),
-    Obj(Vec<(String, Json)>),
-}
-
-/// Parses the JSON text `s` from byte `i`; returns the value and the byte after it.
-fn json_at(s: &str, mut i: usize) -> (Json, usize) {
-    let b = s.as_bytes();
-    let ws = |mut i: usize| {
-        while b[i].is_ascii_whitespace() {
-            i += 1;
-        }
-        i
-    };
-    let string_end = |mut i: usize| {
-        i += 1;
-        while b[i] != b'"' {
-            i += if b[i] == b'\\' { 2 } else { 1 };
-        }
-        i + 1
-    };
-    i = ws(i);
-    match b[i] {
-        b'{' | b'[' => {
-            let obj = b[i] == b'{';
-            let (mut items, mut fields) = (Vec::new(), Vec::new());
-            i = ws(i + 1);
-            while b[i] != b'}' && b[i] != b']' {
-                let mut key = String::new();
-                if obj {
-                    let e = string_end(i);
-                    key = serde_json::from_str(&s[i..e]).unwrap();
-                    i = ws(e) + 1; // the colon
-                }
-                let (v, e) = json_at(s, i);
-                if obj {
-                    fields.push((key, v));
-                } else {
-                    items.push(v);
-                }
-                i = ws(e);
-                if b[i] == b',' {
-                    i = ws(i + 1);
-                }
-            }
-            (
-                if obj {
-                    Json::Obj(fields)
-                } else {
-                    Json::Arr(items)
-                },
-                i + 1,
-            )
-        }
-        b'"' => {
-            let e = string_end(i);
-            (Json::Str(serde_json::from_str(&s[i..e]).unwrap()), e)
-        }
-        _ => {
-            let mut e = i;
-            while e < b.len() && !b",]} \n\r\t".contains(&b[e]) {
-                e += 1;
-            }
-            let t = &s[i..e];
-            (
-                if t == "null" {
-                    Json::Null
-                } else {
-                    Json::Scalar(t.to_string())
-                },
-                e,
-            )
-        }
-    }
-}
-
-impl Json {
-    fn get(&self, path: &str) -> Option<&Json> {
-        path.split('/').skip(1).try_fold(self, |v, p| match v {
-            Json::Obj(f) => f.iter().find(|(k, _)| k == p).map(|(_, v)| v),
-            Json::Arr(a) => a.get(p.parse::<usize>().ok()?),
-            _ => None,
-        })
-    }
-}
-
 /// summary.json's value at a column's path, as the CSV writes it: integers as written,
-/// other numbers by Rust's `{}` of the exact f64 of their text, strings as they are.
-fn expected_cell(summary: &Json, column: &str) -> String {
+/// other numbers by Rust's `{}` of their f64 (read exactly: serde_json's
+/// `float_roundtrip` feature is on), strings as they are.
+fn expected_cell(summary: &serde_json::Value, column: &str) -> String {
     let ptr = match column {
         "status" => "/status".to_string(),
         "failure_time_s" => "/failure/time_s".into(),
@@ -344,11 +252,12 @@ fn expected_cell(summary: &Json, column: &str) -> String {
             }
         }
     };
-    match summary.get(&ptr) {
-        None | Some(Json::Null) => String::new(),
-        Some(Json::Str(t)) => t.clone(),
-        Some(Json::Scalar(t)) if t.parse::<u64>().is_ok() => t.clone(),
-        Some(Json::Scalar(t)) => format!("{}", t.parse::<f64>().unwrap()),
+    use serde_json::Value;
+    match summary.pointer(&ptr) {
+        None | Some(Value::Null) => String::new(),
+        Some(Value::String(t)) => t.clone(),
+        Some(Value::Number(n)) if n.is_u64() => n.to_string(),
+        Some(Value::Number(n)) => format!("{}", n.as_f64().unwrap()),
         Some(v) => panic!("{column}: unexpected {v:?}"),
     }
 }
@@ -379,7 +288,7 @@ fn rows_agree_with_flexarm_run() {
         let o = flexarm(dir.path(), &run);
         assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
         let json = fs::read_to_string(dir.path().join(&out).join("summary.json")).unwrap();
-        let s = json_at(&json, 0).0;
+        let s: serde_json::Value = serde_json::from_str(&json).unwrap();
         for (c, cell) in header.iter().zip(row).skip(2) {
             if c == "stats.wall_time_s" {
                 continue;

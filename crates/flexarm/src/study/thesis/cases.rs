@@ -119,34 +119,30 @@ pub fn case(plan: &Plan, arm: Arm, mass: f64) -> Case {
     Case::new(format!("{}-{}", arm.tag(), mass_tag(mass)), sets)
 }
 
+/// `case` with one more override `set`, named with `-suffix`.
+fn variant(plan: &Plan, arm: Arm, mass: f64, suffix: &str, set: String) -> Case {
+    let c = case(plan, arm, mass);
+    Case {
+        name: format!("{}-{suffix}", c.name),
+        ..c.with(set)
+    }
+}
+
 /// `case` with structural damping ratio `zeta` on every elastic coordinate.
 pub fn damped(plan: &Plan, arm: Arm, mass: f64, zeta: f64) -> Case {
-    let c = case(plan, arm, mass);
-    let name = format!("{}-zeta{zeta:.4}", c.name);
-    Case {
-        name,
-        ..c.with(format!("model.damping_ratio={zeta:?}"))
-    }
+    let set = format!("model.damping_ratio={zeta:?}");
+    variant(plan, arm, mass, &format!("zeta{zeta:.4}"), set)
 }
 
 /// `case` with the control law `law` (ijc, nonlinear, ...).
 pub fn with_law(plan: &Plan, arm: Arm, mass: f64, law: &str) -> Case {
-    let c = case(plan, arm, mass);
-    let name = format!("{}-{law}", c.name);
-    Case {
-        name,
-        ..c.with(format!("control.kind=\"{law}\""))
-    }
+    variant(plan, arm, mass, law, format!("control.kind=\"{law}\""))
 }
 
 /// `case` with the reference profile `profile` (ramp, bang-bang).
 pub fn with_profile(plan: &Plan, arm: Arm, mass: f64, profile: &str) -> Case {
-    let c = case(plan, arm, mass);
-    let name = format!("{}-{profile}", c.name);
-    Case {
-        name,
-        ..c.with(format!("trajectory.profile=\"{profile}\""))
-    }
+    let set = format!("trajectory.profile=\"{profile}\"");
+    variant(plan, arm, mass, profile, set)
 }
 
 #[cfg(test)]
