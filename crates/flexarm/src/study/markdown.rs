@@ -58,6 +58,12 @@ impl Markdown {
     pub fn as_str(&self) -> &str {
         &self.text
     }
+
+    /// This document followed by `rest`.
+    pub fn then(mut self, rest: Markdown) -> Self {
+        self.text.push_str(&rest.text);
+        self
+    }
 }
 
 /// `x` with `digits` significant digits, or `n/a` for None / non-finite values.

@@ -79,19 +79,28 @@ impl Claim {
     }
 }
 
-/// Writes the verdict table and a count of the verdicts.
-pub fn section(md: &mut Markdown, claims: &[Claim]) {
-    md.heading(2, "8. The thesis's claims against flexarm");
+/// "Of the thesis's N claims tested, a agree, b partly, c disagree, d not decided."
+pub fn tally(claims: &[Claim]) -> String {
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
-    md.para(&format!(
-        "Each claim of chapters 5 and 6 (line numbers of the thesis text), what this study \
-         measured, and the verdict, computed from the numbers: {} agree, {} partly, {} \
-         disagree, {} not decided by this run.",
+    format!(
+        "Of the {} claims of chapters 5 and 6 tested here, {} agree with flexarm's results, \
+         {} partly, {} disagree and {} are not decided by this run (section 8).",
+        claims.len(),
         count(Verdict::Agrees),
         count(Verdict::Partly),
         count(Verdict::Disagrees),
         count(Verdict::Undecided)
-    ));
+    )
+}
+
+/// Writes the verdict table and a count of the verdicts.
+pub fn section(md: &mut Markdown, claims: &[Claim]) {
+    md.heading(2, "8. The thesis's claims against flexarm");
+    md.para(
+        "Each claim of chapters 5 and 6 (line numbers of the thesis text), what this study \
+         measured, and the verdict, computed from the numbers.",
+    );
+    md.para(&tally(claims));
     let rows: Vec<Vec<String>> = claims
         .iter()
         .enumerate()

@@ -208,13 +208,18 @@ pub fn profile_section(w: &mut Writer) -> Result<(), CliError> {
         }
         used.extend([ramp, bb]);
     }
-    let caption = format!(
+    let caption =
+        format!(
         "Bang-bang against ramped reference (same start, goal and duration), eccentric payloads. \
          The bang-bang profile's step in acceleration at the start, middle and end of the move \
          excites the fast modes: the vibration content above ~50 Hz (v minus its {} ms moving \
          average, RMS over the move) is larger in {more_hf} of {count} cases, and the solver \
-         needs more steps in {more_steps} of {count}.",
-        1e3 * HF_WINDOW
+         needs more steps in {more_steps} of {count}. During the move v also holds the \
+         difference between the static sag at the start and at the goal ({} mm at t = 0 \
+         with {} kg).",
+        1e3 * HF_WINDOW,
+        num(used.last().and_then(|r| r.vibration.first()).map(|v| 1e3 * v), 3),
+        profile_masses(plan).last().copied().unwrap_or(0.0),
     );
     w.figure("fig_bang_bang_vs_ramp", "", &charts, 1, &caption, &used)?;
     w.md.table(

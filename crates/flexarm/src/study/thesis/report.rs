@@ -207,7 +207,6 @@ pub fn write(
         figs: FigureSet::new(dir)?,
         claims: Vec::new(),
     };
-    header(&mut w.md, plan, o);
     payload_study::rigid_reference(&mut w)?;
     payload_study::centred_payload(&mut w)?;
     payload_study::eccentric_payloads(&mut w)?;
@@ -217,6 +216,11 @@ pub fn write(
     solvers::section(&mut w)?;
     claims::section(&mut w.md, &w.claims);
     runs_appendix(&mut w.md, res);
+    // The header goes first but summarizes the verdicts, so it is written last.
+    let mut top = Markdown::new();
+    header(&mut top, plan, o);
+    top.para(&claims::tally(&w.claims));
+    w.md = top.then(w.md);
     let scen = dir.join("scenarios");
     std::fs::create_dir_all(&scen).map_err(io(&scen))?;
     for r in res.all() {
