@@ -1,4 +1,5 @@
-//! Progress on stderr for long runs: a spinner with the elapsed time, drawn from a thread.
+//! Progress on stderr: for one long run a spinner with the elapsed time, drawn from a
+//! thread; for sweeps and studies a bar of runs done ([`runs_bar`]).
 //!
 //! The integrator reports no progress, so this is honest about what it knows: it appears
 //! only after [`DELAY`] and shows the elapsed wall time. It is silent with `--quiet` and
@@ -10,6 +11,22 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A bar of `total` runs on stderr (runs done / total, a message, elapsed time and ETA),
+/// for sweeps and studies; hidden with `quiet` or when stderr is not a terminal.
+pub fn runs_bar(total: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:30} {pos}/{len} runs, {msg} [{elapsed_precise} elapsed, ETA {eta}]",
+    ) {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(Duration::from_millis(250));
+    bar
+}
 
 /// The spinner appears only for runs longer than this.
 pub const DELAY: Duration = Duration::from_millis(1500);

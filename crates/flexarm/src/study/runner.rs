@@ -4,15 +4,13 @@
 //! Results come back in the order of the cases whatever the number of threads, and each
 //! run is single-threaded and deterministic, so a study is reproducible bit for bit.
 
-use std::io::IsTerminal;
-
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use flexarm_core::sim::Sample;
 
 use super::vibration::elastic_vibration;
 use crate::error::CliError;
+use crate::progress::runs_bar;
 use crate::run_cmd::prepare;
 use crate::run_summary::RunSummary;
 use crate::scenario;
@@ -107,16 +105,7 @@ pub fn run_cases(cases: &[Case], jobs: usize, quiet: bool) -> Result<Vec<CaseRes
         .num_threads(jobs)
         .build()
         .map_err(|e| CliError::failure(format!("cannot start {jobs} threads: {e}")))?;
-    let bar = if quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(Some(cases.len() as u64), ProgressDrawTarget::stderr())
-    };
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {elapsed} ({eta} left) {msg}")
-    {
-        bar.set_style(style);
-    }
+    let bar = runs_bar(cases.len(), quiet);
     let out = pool.install(|| {
         cases
             .par_iter()

@@ -9,19 +9,17 @@
 //! Progress is an indicatif bar on stderr (runs done / total, failures, elapsed, ETA),
 //! hidden with `--quiet` or when stderr is not a terminal.
 
-use std::io::IsTerminal;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
-use std::time::Duration;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::columns;
 use super::grid::Point;
 use super::store::Results;
+use crate::progress::runs_bar;
 use crate::run_cmd::prepare;
 use crate::scenario;
 
@@ -68,22 +66,6 @@ pub fn run_point(file: Option<&Path>, p: &Point) -> (Vec<String>, bool) {
     }
 }
 
-/// The progress bar: drawn on stderr only when it is a terminal and not `quiet`.
-fn bar(total: usize, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} runs, {msg} [{elapsed_precise} elapsed, ETA {eta}]",
-    ) {
-        bar.set_style(style);
-    }
-    bar.set_message("0 failed");
-    bar.enable_steady_tick(Duration::from_millis(250));
-    bar
-}
-
 /// Runs `points` in the current rayon pool (call inside `pool.install`), appending each
 /// row to `results` as it finishes.
 pub fn run_points(
@@ -92,7 +74,8 @@ pub fn run_points(
     results: &Results,
     quiet: bool,
 ) -> RunReport {
-    let progress = bar(points.len(), quiet);
+    let progress = runs_bar(points.len(), quiet);
+    progress.set_message("0 failed");
     let stop = AtomicBool::new(false);
     let failed = AtomicUsize::new(0);
     let rows = Mutex::new(Vec::with_capacity(points.len()));
