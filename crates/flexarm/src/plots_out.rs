@@ -16,7 +16,8 @@ pub const PLOTS: [&str; 4] = [
     "plots/drives.png",
 ];
 
-fn series(samples: &[Sample], label: &str, scale: f64, f: impl Fn(&Sample) -> f64) -> Series {
+/// The series `(t, scale * f(sample))` of `samples`, non-finite values left out.
+pub fn series(samples: &[Sample], label: &str, scale: f64, f: impl Fn(&Sample) -> f64) -> Series {
     Series::new(
         label,
         samples

@@ -12,6 +12,7 @@ use flexarm_core::sim::Sample;
 use super::runner::CaseResult;
 use crate::error::CliError;
 use crate::plot::{line_charts, Chart, Series};
+use crate::plots_out::series;
 
 /// Folder of the figures, relative to the report.
 pub const FIGURES: &str = "figures";
@@ -83,15 +84,8 @@ pub fn over_time(
     scale: f64,
     f: impl Fn(&Sample) -> f64,
 ) -> Series {
-    Series::new(
-        label,
-        r.samples
-            .iter()
-            .filter(|s| s.t >= from)
-            .map(|s| (s.t, scale * f(s)))
-            .filter(|p| p.1.is_finite())
-            .collect(),
-    )
+    let start = r.samples.partition_point(|s| s.t < from);
+    series(&r.samples[start..], label, scale, f)
 }
 
 /// The end-effector vibration `v(t)` of a run (mm) from time `from` (s).
