@@ -351,13 +351,54 @@ where
         }
     }
     ctx.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(legend_corner(chart))
         .label_font((FONT, 18))
         .legend_area_size(45)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
         .map_err(err)
+}
+
+/// The corner for the legend: the one whose box (35 % of each axis) covers the fewest
+/// data points, upper corners first on ties (log axes measured in decades).
+fn legend_corner(chart: &Chart) -> SeriesLabelPosition {
+    let scaled = |v: f64, s: Scale| match s {
+        Scale::Linear => Some(v),
+        Scale::Log => (v > 0.0).then(|| v.log10()),
+    };
+    let pts: Vec<(f64, f64)> = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter_map(|p| Some((scaled(p.0, chart.x_scale)?, scaled(p.1, chart.y_scale)?)))
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let range = |f: fn(&(f64, f64)) -> f64| {
+        let lo = pts.iter().map(f).fold(f64::INFINITY, f64::min);
+        let hi = pts.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+        (lo, (hi - lo).max(f64::MIN_POSITIVE))
+    };
+    let ((x0, dx), (y0, dy)) = (range(|p| p.0), range(|p| p.1));
+    let count = |left: bool, upper: bool| {
+        pts.iter()
+            .filter(|p| {
+                let (u, v) = ((p.0 - x0) / dx, (p.1 - y0) / dy);
+                (if left { u <= 0.35 } else { u >= 0.65 })
+                    && (if upper { v >= 0.65 } else { v <= 0.35 })
+            })
+            .count()
+    };
+    use SeriesLabelPosition::*;
+    [
+        (UpperLeft, true, true),
+        (UpperRight, false, true),
+        (LowerLeft, true, false),
+        (LowerRight, false, false),
+    ]
+    .into_iter()
+    .min_by_key(|&(_, left, upper)| count(left, upper))
+    .map_or(UpperLeft, |c| c.0)
 }
 
 /// Compact tick label: plain for 0.01..1e4, otherwise `1e-3` style; a tick within
@@ -377,5 +418,43 @@ fn tick(v: f64, span: f64) -> String {
         } else {
             format!("{m:.1}e{}", e as i32)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chart(points: Vec<(f64, f64)>) -> Chart {
+        Chart::new("t", "x", "y").with(Series::new("s", points))
+    }
+
+    #[test]
+    fn the_legend_avoids_the_data() {
+        // A falling line fills the upper-left and lower-right corners.
+        let falling = chart((0..=10).map(|k| (k as f64, 10.0 - k as f64)).collect());
+        assert!(matches!(
+            legend_corner(&falling),
+            SeriesLabelPosition::UpperRight
+        ));
+        // A rising line leaves the upper-left corner free.
+        let rising = chart((0..=10).map(|k| (k as f64, k as f64)).collect());
+        assert!(matches!(
+            legend_corner(&rising),
+            SeriesLabelPosition::UpperLeft
+        ));
+        // No data: the default corner.
+        assert!(matches!(
+            legend_corner(&chart(vec![])),
+            SeriesLabelPosition::UpperLeft
+        ));
+    }
+
+    #[test]
+    fn ticks_at_round_off_of_zero_read_zero() {
+        assert_eq!(tick(-5.6e-17, 0.6), "0");
+        assert_eq!(tick(0.25, 0.6), "0.25");
+        assert_eq!(tick(1e-6, 0.0), "1e-6");
+        assert_eq!(tick(2.5e-3, 0.01), "2.5e-3");
     }
 }
