@@ -7,30 +7,15 @@
 //! thesis as a report with figures), `modes` of a scenario's model, print the default
 //! `scenario`. See `flexarm --help`.
 //!
-//! Layout: `scenario/` reads and checks scenario files; `run_cmd` simulates one
-//! ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`]) and writes it; `sweep/` and
-//! `study/` compose those in-memory runs; `plot` draws every figure.
-
-mod control_build;
-mod error;
-mod metrics_report;
-mod modes_cmd;
-mod output;
-mod parquet_out;
-mod plot;
-mod plots_out;
-mod progress;
-mod run_cmd;
-mod run_summary;
-mod scenario;
-mod study;
-mod sweep;
+//! The work is done by the `flexarm` library (`lib.rs`); this file only parses the
+//! arguments, calls it and prints what went wrong.
 
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use error::CliError;
-use run_cmd::RunRequest;
+use flexarm::error::CliError;
+use flexarm::run_cmd::{self, RunRequest};
+use flexarm::{modes_cmd, scenario, study, sweep};
 
 /// Output folder of `flexarm run` without `--out`.
 const RUN_OUT: &str = "flexarm-out/run";
