@@ -16,6 +16,7 @@ use flexarm_core::sim::{
     initial_state, simulate, ArmSystem, Controller, InitialFlex, MethodChoice, SimOptions,
     SimResult,
 };
+use flexarm_core::trajectory::Reference;
 use nalgebra::DMatrix;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -28,7 +29,7 @@ struct Quintic {
 }
 
 impl ReferenceSource for Quintic {
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    fn reference(&self, t: f64) -> Reference {
         let tf = self.duration;
         let s = (t / tf).clamp(0.0, 1.0);
         let (p, v, a) = (
@@ -37,11 +38,11 @@ impl ReferenceSource for Quintic {
             60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (tf * tf),
         );
         let d = [0, 1].map(|i| self.goal[i] - self.start[i]);
-        (
-            [0, 1].map(|i| self.start[i] + d[i] * p),
-            [0, 1].map(|i| d[i] * v),
-            [0, 1].map(|i| d[i] * a),
-        )
+        Reference {
+            angle: [0, 1].map(|i| self.start[i] + d[i] * p),
+            rate: [0, 1].map(|i| d[i] * v),
+            acceleration: [0, 1].map(|i| d[i] * a),
+        }
     }
 }
 
@@ -285,7 +286,7 @@ fn saturation_limits_are_never_exceeded() {
 
 fn max_tracking_error<R: ReferenceSource>(r: &SimResult, reference: &R) -> f64 {
     r.samples.iter().fold(0.0_f64, |a, s| {
-        let (th, _, _) = reference.reference(s.t);
+        let th = reference.reference(s.t).angle;
         a.max((s.theta[0] - th[0]).abs())
             .max((s.theta[1] - th[1]).abs())
     })
@@ -362,7 +363,11 @@ fn torque_jacobian_matches_central_differences() {
         ],
     };
     let t = 0.05; // early in the move: rates small, so the servo is far from its limits
-    let (th, dth, _) = reference.reference(t);
+    let Reference {
+        angle: th,
+        rate: dth,
+        ..
+    } = reference.reference(t);
     let mut q = vec![th[0] + 0.002, th[1] - 0.003, 1e-3, -2e-3, 5e-4, 1e-3];
     let mut qd = vec![dth[0] - 0.01, dth[1] + 0.01, 0.05, -0.03, 0.02, 0.04];
     q.truncate(n);

@@ -9,27 +9,12 @@
 //! matrix minus the joint's own reflected rotor inertia `N_i^2 J_m,i` (which the
 //! model includes in `M_ii`). For joint 1 it depends on theta2.
 
-use crate::model::arm::{ArmModel, BuildError};
-use crate::model::dynamics::Dynamics;
-use crate::model::mass_bias::Terms;
-use crate::model::spec::{ModelKind, ModelSpec};
+use crate::model::arm::BuildError;
+pub use crate::model::rigid::{rigid_dynamics, rigid_mass};
 use crate::params::ArmParams;
 
 /// The thesis's gear ratios, joint 1 and joint 2 (chapter 5: 400/1 and 175/1).
 pub const THESIS_GEAR_RATIOS: [f64; 2] = [400.0, 175.0];
-
-/// The rigid (RR) model's dynamics for `params`, built at `joints` (rad).
-pub fn rigid_dynamics(params: &ArmParams, joints: [f64; 2]) -> Result<Dynamics, BuildError> {
-    Ok(ArmModel::new(params, &ModelSpec::new(ModelKind::Rr), joints)?.dynamics)
-}
-
-/// The rigid mass matrix (2 x 2, kg m^2) of `rigid` at joint angles `joints` (rad).
-pub fn rigid_mass(rigid: &Dynamics, joints: [f64; 2]) -> [[f64; 2]; 2] {
-    let mut terms = Terms::<f64>::new(2);
-    rigid.terms(&joints, &[0.0; 2], &mut terms);
-    let m = &terms.mass;
-    [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
-}
 
 /// Load inertia seen by each joint at `joints` (rad), kg m^2: `M_ii(RR) - N_i^2 J_m,i`.
 pub fn load_inertias(params: &ArmParams, joints: [f64; 2]) -> Result<[f64; 2], BuildError> {

@@ -41,8 +41,8 @@
 
 use super::servo::Servo;
 use super::ControlError;
-use crate::control::gear::rigid_mass;
 use crate::model::dynamics::Dynamics;
+use crate::model::rigid::rigid_mass;
 
 /// Proportional and rate gains of both joints (units: see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,7 +145,7 @@ impl IjcDesign {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::gear::rigid_dynamics;
+    use crate::model::rigid::rigid_dynamics;
     use crate::params::presets;
 
     #[test]

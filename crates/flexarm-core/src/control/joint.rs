@@ -30,13 +30,14 @@ use std::sync::Mutex;
 
 use num_dual::Dual64;
 
+use super::driver::Controller;
 use super::laws::{GainChoice, Law, LawKind};
 use super::servo::{Actuator, ActuatorState, Servo};
-use super::{ControlError, ReferenceSource};
+use super::ControlError;
 use crate::model::arm::ArmModel;
 use crate::model::dynamics::Dynamics;
 use crate::model::mass_bias::Terms;
-use crate::sim::Controller;
+use crate::trajectory::{Reference, ReferenceSource};
 
 /// Number of held commands remembered by the zero-order hold.
 pub const HOLD_SLOTS: usize = 16;
@@ -70,7 +71,7 @@ impl<R: ReferenceSource> JointController<R> {
         reference: R,
     ) -> Result<Self, ControlError> {
         let joints = model.initial_joints;
-        let rigid = super::gear::rigid_dynamics(&model.params, joints)?;
+        let rigid = crate::model::rigid::rigid_dynamics(&model.params, joints)?;
         let servos = match actuator {
             Actuator::Ideal => [None, None],
             Actuator::Servo => [
@@ -243,9 +244,8 @@ impl<R: ReferenceSource> Controller for JointController<R> {
         self.law.kind.name()
     }
 
-    fn reference_at(&self, t: f64) -> Option<[[f64; 2]; 2]> {
-        let (angle, rate, _) = self.reference.reference(t);
-        Some([angle, rate])
+    fn reference_at(&self, t: f64) -> Option<Reference> {
+        Some(self.reference.reference(t))
     }
 
     fn drives(&self, t: f64, q: &[f64], qd: &[f64]) -> Option<[ActuatorState; 2]> {

@@ -35,8 +35,9 @@ use super::ControlError;
 use crate::model::dynamics::Dynamics;
 use crate::model::mass_bias::Terms;
 use crate::model::scalar::Real;
+use crate::trajectory::Reference;
 
-/// Names of every law (`open-loop` and `none` are [`crate::sim::OpenLoop`], [`crate::sim::Passive`]).
+/// Names of every law (`open-loop` and `none` are [`super::OpenLoop`], [`super::Passive`]).
 pub const LAW_NAMES: &[&str] = &[
     "ijc",
     "ijc-gravity",
@@ -175,12 +176,12 @@ impl Law {
         &self,
         rigid: &Dynamics,
         servos: &[Option<Servo>; 2],
-        reference: &([f64; 2], [f64; 2], [f64; 2]),
+        reference: &Reference,
         q: &[S; 2],
         qd: &[S; 2],
         terms: &mut Terms<S>,
     ) -> [S; 2] {
-        let (th_r, dth_r, acc_r) = reference;
+        let (th_r, dth_r, acc_r) = (&reference.angle, &reference.rate, &reference.acceleration);
         let e = [0, 1].map(|i| S::from(th_r[i]) - q[i]);
         let ed = [0, 1].map(|i| S::from(dth_r[i]) - qd[i]);
         let pd = [0, 1].map(|i| self.gains.apply(i, e[i], ed[i]));

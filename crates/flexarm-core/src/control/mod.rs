@@ -7,60 +7,36 @@
 //! * [`ijc`]: individual joint control gains, given or designed from a double
 //!   closed-loop pole at `-P` of the rigid, decoupled joint model.
 //! * [`laws`]: the control laws (`ijc`, `ijc-gravity`, `nonlinear`, `computed-torque`,
-//!   `ffc`); `open-loop` and `none` are [`crate::sim::OpenLoop`] and [`crate::sim::Passive`].
+//!   `ffc`); `open-loop` and `none` are [`OpenLoop`] and [`Passive`] of [`driver`].
 //! * [`joint`]: [`JointController`], law + actuator + reference + optional zero-order
-//!   hold, implementing [`crate::sim::Controller`] with the exact torque Jacobian.
+//!   hold, implementing [`Controller`] with the exact torque Jacobian.
 //!
 //! The controller measures only the joint angles and rates (q[0..2], qdot[0..2]),
 //! except `ffc`, which also feeds back the elastic coordinates and their rates.
 //! Every model-based term uses the *rigid* (RR) model built from the same
 //! parameters, never the elastic plant model.
 
+pub mod driver;
 pub mod gear;
 pub mod ijc;
 pub mod joint;
 pub mod laws;
 pub mod servo;
+pub mod torque_table;
 
 use std::fmt;
 
 use crate::model::arm::BuildError;
 
+/// Reference sources, kept here for code written against `control::ReferenceSource`.
+pub use crate::trajectory::{Hold, ReferenceSource};
+pub use driver::{Controller, OpenLoop, Passive};
 pub use gear::{gear_report, load_inertias, optimal_gear_ratios, GearReport, THESIS_GEAR_RATIOS};
 pub use ijc::{design_ijc, IjcDesign, IjcGains};
 pub use joint::JointController;
 pub use laws::{GainChoice, Law, LawKind};
 pub use servo::{Actuator, ActuatorState, Servo, ServoOutput};
-
-/// A reference trajectory per joint: angle (rad), rate (rad/s), acceleration (rad/s^2).
-///
-/// Implemented by the reference moves of the trajectory module and by [`Hold`].
-pub trait ReferenceSource {
-    /// `(angle, rate, acceleration)` of both joints at time `t` (s).
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]);
-}
-
-impl<T: ReferenceSource + ?Sized> ReferenceSource for &T {
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        (**self).reference(t)
-    }
-}
-
-impl<T: ReferenceSource + ?Sized> ReferenceSource for Box<T> {
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        (**self).reference(t)
-    }
-}
-
-/// Holds both joints at fixed angles (rad): zero rate and acceleration.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hold(pub [f64; 2]);
-
-impl ReferenceSource for Hold {
-    fn reference(&self, _t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        (self.0, [0.0; 2], [0.0; 2])
-    }
-}
+pub use torque_table::{TableError, TorqueTable};
 
 /// Why a controller could not be built.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,12 +82,5 @@ impl std::error::Error for ControlError {}
 impl From<BuildError> for ControlError {
     fn from(e: BuildError) -> Self {
         Self::Model(e)
-    }
-}
-
-impl ReferenceSource for crate::trajectory::Move {
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        let r = crate::trajectory::Move::reference(self, t);
-        (r.angle, r.rate, r.acceleration)
     }
 }

@@ -9,6 +9,7 @@ pub mod layout;
 pub mod linearize;
 pub mod mass_bias;
 pub mod observe;
+pub mod rigid;
 pub mod scalar;
 pub mod spec;
 pub mod tip_body;

@@ -4,7 +4,7 @@ use std::cell::RefCell;
 
 use nalgebra::DMatrix;
 
-use super::controller::Controller;
+use crate::control::Controller;
 use crate::integrate::OdeSystem;
 use crate::model::dynamics::{Dynamics, Workspace};
 use crate::model::inertia::MAX_DOF;

@@ -5,17 +5,16 @@
 //! output state into a [`Sample`].
 
 mod arm_system;
-mod controller;
 mod initial;
 mod sample;
 mod simulate;
-mod torque_table;
 
+/// The controller trait and the open-loop drivers live in [`crate::control`]; re-exported here
+/// for code written against `sim::Controller`.
+pub use crate::control::{Controller, OpenLoop, Passive, TableError, TorqueTable};
 pub use arm_system::ArmSystem;
-pub use controller::{Controller, OpenLoop, Passive};
 pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::Sample;
 pub use simulate::{
     auto_method, simulate, EnergyDrift, MethodChoice, SimError, SimOptions, SimResult,
 };
-pub use torque_table::{TableError, TorqueTable};

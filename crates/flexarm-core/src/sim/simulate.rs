@@ -5,10 +5,10 @@ use std::ops::ControlFlow;
 use std::str::FromStr;
 
 use super::arm_system::ArmSystem;
-use super::controller::Controller;
 use super::initial::InitialState;
 use super::sample::Sample;
 use crate::control::ActuatorState;
+use crate::control::Controller;
 use crate::integrate::{
     integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
 };
@@ -192,7 +192,9 @@ pub fn simulate<C: Controller + ?Sized>(
         let o = d.observe(q);
         let energy = d.energy(q, qd, &mut ws);
         max_kinetic = max_kinetic.max(energy.kinetic);
-        let [r_angle, r_rate] = controller.reference_at(t).unwrap_or([[f64::NAN; 2]; 2]);
+        let (r_angle, r_rate) = controller
+            .reference_at(t)
+            .map_or(([f64::NAN; 2], [f64::NAN; 2]), |r| (r.angle, r.rate));
         let drives = controller.drives(t, q, qd);
         let per_joint =
             |f: fn(&ActuatorState) -> f64| drives.map_or([f64::NAN; 2], |a| [f(&a[0]), f(&a[1])]);

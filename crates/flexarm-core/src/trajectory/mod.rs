@@ -29,9 +29,12 @@
 pub mod bang_bang;
 pub mod quintic;
 pub mod ramp;
+pub mod source;
 
 use std::fmt;
 use std::str::FromStr;
+
+pub use source::{Hold, ReferenceSource};
 
 /// A rejected move parameter, displayed as `"{key} = {value}: {allowed}"`,
 /// e.g. `trajectory.duration = -1: must be > 0 (s)`.

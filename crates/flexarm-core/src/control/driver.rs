@@ -6,8 +6,9 @@
 //! [`Controller::torque_jacobian`] so that the implicit integrators see the
 //! exact Jacobian of the closed loop.
 
+use super::servo::ActuatorState;
 use super::torque_table::TorqueTable;
-use crate::control::ActuatorState;
+use crate::trajectory::Reference;
 
 /// Joint-torque law `tau = u(t, q, qdot)`.
 pub trait Controller {
@@ -25,8 +26,9 @@ pub trait Controller {
         "custom"
     }
 
-    /// Reference joint angles (rad) and rates (rad/s) at t, for controllers that track one.
-    fn reference_at(&self, _t: f64) -> Option<[[f64; 2]; 2]> {
+    /// Reference joint angles (rad), rates (rad/s) and accelerations (rad/s^2) at t, for
+    /// controllers that track one.
+    fn reference_at(&self, _t: f64) -> Option<Reference> {
         None
     }
 
