@@ -5,7 +5,7 @@
 use super::cases::{case, with_law, with_profile, Arm, Plan};
 use super::claims::{Claim, Verdict};
 use super::measures::{ee_peak, ee_residual_rms, overshoot, settling};
-use super::report::Writer;
+use super::writer::Writer;
 use crate::error::CliError;
 use crate::plot::{Chart, Series};
 use crate::study::figures::{payload_color, points, vibration_mm};

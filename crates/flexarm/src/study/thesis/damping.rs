@@ -10,8 +10,8 @@
 use super::cases::{case, damped, Arm, Plan};
 use super::claims::{Claim, Verdict};
 use super::measures::{ee_residual_rms, ee_settling, joint_disturbance};
-use super::report::Writer;
-use super::{Options, Results, Timing};
+use super::results::{Options, Results, Timing};
+use super::writer::Writer;
 use crate::error::CliError;
 use crate::plot::{Chart, Series};
 use crate::study::figures::{difference, payload_color, vibration_mm};
@@ -219,8 +219,8 @@ pub fn section(w: &mut Writer, required: &[Required]) -> Result<(), CliError> {
          mm; it stays within 1 mm after: {} damped, {} undamped.",
         num(ru.map(|x| 1e3 * x), 3),
         num(rd.map(|x| 1e3 * x), 3),
-        super::payload_study::settle_text(d, plan.end_time),
-        super::payload_study::settle_text(e, plan.end_time),
+        super::measures::settle_text(d, plan.end_time),
+        super::measures::settle_text(e, plan.end_time),
     );
     w.figure(
         "fig25_damping_vibration",

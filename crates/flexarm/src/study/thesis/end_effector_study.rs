@@ -4,8 +4,7 @@
 use super::cases::{case, Arm};
 use super::claims::{Claim, Verdict};
 use super::measures::*;
-use super::payload_study::settle_text;
-use super::report::Writer;
+use super::writer::Writer;
 use crate::error::CliError;
 use crate::plot::{Chart, Series};
 use crate::study::figures::{payload_color, points, vibration_mm, REFERENCE_COLOR};

@@ -3,6 +3,7 @@
 use flexarm_core::metrics::series::time_mean;
 
 use crate::metrics_report::JointReport;
+use crate::study::markdown::num;
 use crate::study::runner::CaseResult;
 use crate::study::vibration::vibration_metrics;
 
@@ -98,4 +99,12 @@ fn largest(r: &CaseResult, from: f64, to: f64, f: impl Fn(usize) -> Option<f64>)
         .filter(|(_, s)| s.t >= from && s.t <= to)
         .filter_map(|(i, _)| f(i))
         .reduce(f64::max)
+}
+
+/// "0.52 s" or "not within the 10 s record".
+pub fn settle_text(r: &CaseResult, end_time: f64) -> String {
+    match ee_settling(r) {
+        Some(t) => format!("{} s", num(Some(t), 3)),
+        None => format!("not within the {end_time} s record"),
+    }
 }

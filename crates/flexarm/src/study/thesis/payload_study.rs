@@ -4,7 +4,7 @@
 use super::cases::{case, mass_tag, Arm};
 use super::claims::{Claim, Verdict};
 use super::measures::*;
-use super::report::Writer;
+use super::writer::Writer;
 use crate::error::CliError;
 use crate::plot::{Chart, Series};
 use crate::study::figures::{
@@ -227,14 +227,6 @@ pub fn centred_payload(w: &mut Writer) -> Result<(), CliError> {
     Ok(())
 }
 
-/// "0.52 s" or "not within the 10 s record".
-pub fn settle_text(r: &CaseResult, end_time: f64) -> String {
-    match ee_settling(r) {
-        Some(t) => format!("{} s", num(Some(t), 3)),
-        None => format!("not within the {end_time} s record"),
-    }
-}
-
 fn settle_phrase(r: &CaseResult) -> String {
     match ee_settling(r) {
         Some(0.0) => "from the end of the move on".into(),
@@ -332,8 +324,7 @@ pub fn eccentric_payloads(w: &mut Writer) -> Result<(), CliError> {
             &[e, c, rr],
         )?;
     }
-    trends(w)?;
-    super::end_effector_study::end_effector(w)
+    trends(w)
 }
 
 /// Figures 18 to 21: overshoot and settling-time increase against payload mass.

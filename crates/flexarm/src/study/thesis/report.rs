@@ -7,62 +7,20 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::cases::Plan;
-use super::claims::{self, Claim};
+use super::claims;
 use super::damping::{self, Required};
-use super::{control_study, payload_study, solvers, Options, Results, Timing};
+use super::results::{Options, Results, Timing};
+use super::writer::Writer;
+use super::{control_study, end_effector_study, payload_study, solvers};
 use crate::error::CliError;
-use crate::plot::Chart;
 use crate::study::figures::FigureSet;
 use crate::study::markdown::Markdown;
-use crate::study::runner::CaseResult;
 
 /// The report's file name.
 pub const REPORT: &str = "report.md";
 
 /// The heading of the final, not reproducible, section.
 pub const TIMING_HEADING: &str = "Timing (not reproducible)";
-
-/// What the sections write into.
-pub struct Writer<'a> {
-    /// The study's size.
-    pub plan: &'a Plan,
-    /// Every run.
-    pub res: &'a Results,
-    /// The report so far.
-    pub md: Markdown,
-    /// The figures so far.
-    pub figs: FigureSet,
-    /// The claims tested so far.
-    pub claims: Vec<Claim>,
-}
-
-impl Writer<'_> {
-    /// Draws a figure, embeds it with `caption` and names the runs it shows.
-    pub fn figure(
-        &mut self,
-        name: &str,
-        title: &str,
-        charts: &[Chart],
-        columns: usize,
-        caption: &str,
-        runs: &[&CaseResult],
-    ) -> Result<(), CliError> {
-        let file = self.figs.draw(name, title, charts, columns)?;
-        let mut names: Vec<&str> = runs.iter().map(|r| r.case.name.as_str()).collect();
-        names.dedup();
-        let runs = names
-            .iter()
-            .map(|n| format!("`{n}`"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        self.md.figure(
-            &file,
-            name,
-            &format!("{caption} Runs (scenarios/NAME.toml): {runs}."),
-        );
-        Ok(())
-    }
-}
 
 /// What was written.
 pub struct Written {
@@ -210,6 +168,7 @@ pub fn write(
     payload_study::rigid_reference(&mut w)?;
     payload_study::centred_payload(&mut w)?;
     payload_study::eccentric_payloads(&mut w)?;
+    end_effector_study::end_effector(&mut w)?;
     damping::section(&mut w, required)?;
     control_study::feedback_section(&mut w)?;
     control_study::profile_section(&mut w)?;

@@ -4,8 +4,8 @@
 
 use super::cases::{case, Arm, Plan};
 use super::claims::{Claim, Verdict};
-use super::report::Writer;
-use super::Results;
+use super::results::Results;
+use super::writer::Writer;
 use crate::error::CliError;
 use crate::study::markdown::num;
 use crate::study::runner::{Case, CaseResult};
