@@ -3,8 +3,8 @@
 //!
 //! * [`scenario`] reads and checks scenario files ([`scenario::load`]), merges `--set`
 //!   overrides and builds the model and controller they describe;
-//! * [`run_cmd`] simulates one ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`])
-//!   and writes a run folder ([`run_cmd::run`]);
+//! * [`run`] simulates one ([`run::prepare`], [`run::Prepared::simulate`])
+//!   and writes a run folder ([`run::run`]);
 //! * [`sweep`] and [`study`] compose those in-memory runs;
 //! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
 
@@ -17,7 +17,10 @@ pub mod parquet_out;
 pub mod plot;
 pub mod plots_out;
 pub mod progress;
-pub mod run_cmd;
+pub mod run;
+/// The former name of [`run`], kept so that code written against it still compiles.
+#[doc(hidden)]
+pub use self::run as run_cmd;
 pub mod run_summary;
 pub mod scenario;
 pub mod study;

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use flexarm::error::CliError;
-use flexarm::run_cmd::{self, RunRequest};
+use flexarm::run::{self, RunRequest};
 use flexarm::{modes_cmd, scenario, study, sweep};
 
 /// Output folder of `flexarm run` without `--out`.
@@ -130,7 +130,7 @@ fn main() {
             if let Some(f) = format {
                 sets.push(format!("outputs.format={f}"));
             }
-            run_cmd::run(&RunRequest {
+            run::run(&RunRequest {
                 file: scenario.as_deref(),
                 sets: &sets,
                 out: out.clone().unwrap_or_else(|| PathBuf::from(RUN_OUT)),
@@ -153,7 +153,7 @@ fn main() {
             print!("{}", scenario::default_scenario_text());
             Ok(())
         }
-        None => run_cmd::run(&RunRequest {
+        None => run::run(&RunRequest {
             file: None,
             sets: &[],
             out: PathBuf::from(DEFAULT_OUT),

@@ -11,7 +11,7 @@ use flexarm_core::sim::Sample;
 use super::vibration::elastic_vibration;
 use crate::error::CliError;
 use crate::progress::runs_bar;
-use crate::run_cmd::prepare;
+use crate::run::prepare;
 use crate::run_summary::RunSummary;
 use crate::scenario;
 

@@ -20,7 +20,7 @@ use super::columns;
 use super::grid::Point;
 use super::store::Results;
 use crate::progress::runs_bar;
-use crate::run_cmd::prepare;
+use crate::run::prepare;
 use crate::scenario;
 
 /// What the runs of one invocation did.

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 
 use super::spec::Vary;
 use crate::error::CliError;
-use crate::run_cmd::prepare;
+use crate::run::prepare;
 use crate::scenario::{self, KEYS};
 
 /// Most points a sweep may have.

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::grid::Grid;
 use super::store::RESULTS;
 use crate::error::CliError;
-use crate::run_cmd::{prepare, sha256_hex};
+use crate::run::{prepare, sha256_hex};
 use crate::scenario::{self, Loaded};
 
 /// Name of the identity file in the sweep folder.
