@@ -10,14 +10,13 @@
 //! `--quick`: factors 1, 10, 100, methods bdf, esdirk34, rk, atol 1e-8, undamped, first 0.5 s
 //! (a few seconds; used by `tests/stiffness_study.rs`).
 
-#[path = "../src/plot.rs"]
-mod plot;
 #[path = "stiffness_study/report.rs"]
 mod report;
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
+use flexarm::plot;
 use flexarm_core::integrate::{Method, SolverOptions, SolverStats, Status};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::mass_bias::Terms;
