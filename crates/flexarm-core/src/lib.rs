@@ -28,12 +28,17 @@
 //!   with dense output, statistics and failure reporting.
 //! * [`control`]: geared DC servos and the joint control laws of the thesis
 //!   (individual joint control, gravity feedforward, nonlinear feedback,
-//!   computed torque, flexible feedback), each a [`sim::Controller`].
+//!   computed torque, flexible feedback), each a [`control::Controller`]; the
+//!   open-loop drivers [`control::Passive`] and [`control::OpenLoop`].
 //! * [`trajectory`]: reference moves (the thesis's bang-bang and ramp, and a
 //!   quintic), and [`metrics`]: overshoot, settling, lag, end-effector
 //!   vibration and actuator use, computed from a run's samples.
-//! * [`sim`]: [`sim::simulate`] composes dynamics, a [`sim::Controller`], an
+//! * [`sim`]: [`sim::simulate`] composes dynamics, a [`control::Controller`], an
 //!   integrator and an observer into a run of [`sim::Sample`]s.
+//!
+//! The modules import one way, params -> modes -> model -> {integrate, trajectory}
+//! -> control -> sim, with metrics a leaf (`docs/architecture.md`; checked by
+//! `tests/layering.rs`).
 //!
 //! Units are SI throughout (m, kg, s, rad, N, N m); the model is documented in
 //! `docs/model.md`.
@@ -49,6 +54,29 @@
 //! let opts = SimOptions { end_time: 0.5, output_dt: 0.1, ..SimOptions::default() };
 //! let run = simulate(&model, &Passive, &init, &opts).unwrap();
 //! assert!(run.samples.last().unwrap().theta[0] < 0.0); // released from the horizontal, it falls
+//! ```
+
+//! The thesis's controlled move (chapter 5; `examples/controlled_move.rs`): TFTFEL, the
+//! 1 kg payload 8 cm off centre, ramp from 15 / 15 to 45 / 45 deg in 1 s under
+//! individual joint control through the geared servos:
+//!
+//! ```
+//! use flexarm_core::control::{Actuator, GainChoice, JointController, LawKind};
+//! use flexarm_core::model::{ArmModel, ModelKind, ModelSpec};
+//! use flexarm_core::params::presets;
+//! use flexarm_core::sim::{initial_state, simulate, InitialFlex, SimOptions};
+//! use flexarm_core::trajectory::{Move, Profile};
+//!
+//! let deg = std::f64::consts::PI / 180.0;
+//! let model = ArmModel::new(&presets::thesis(), &ModelSpec::new(ModelKind::Tftfel), [15.0 * deg; 2])?;
+//! let ramp = Move::new([15.0 * deg; 2], [45.0 * deg; 2], 1.0, Profile::Ramp)?;
+//! let law = JointController::new(&model, LawKind::Ijc, GainChoice::Pole(100.0), Actuator::Servo, ramp)?;
+//! let start = initial_state(&model, &InitialFlex::Static, [0.0; 2])?;
+//! let run = simulate(&model, &law, &start, &SimOptions { end_time: 4.0, ..SimOptions::default() })?;
+//! let end = run.samples.last().unwrap();
+//! assert!(run.status.is_complete());
+//! assert!((end.theta[0] / deg - 45.0).abs() < 0.5 && (end.theta[1] / deg - 45.0).abs() < 0.5);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 // The numeric kernels index several parallel arrays with one loop variable,

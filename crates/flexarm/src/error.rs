@@ -34,3 +34,5 @@ impl fmt::Display for CliError {
         f.write_str(&self.message)
     }
 }
+
+impl std::error::Error for CliError {}

@@ -7,6 +7,24 @@
 //!   and writes a run folder ([`run::run`]);
 //! * [`sweep`] and [`study`] compose those in-memory runs;
 //! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
+//!
+//! The layers and what each may import: `docs/architecture.md`.
+//!
+//! Run a scenario file from Rust and read a metric (here the first joint's overshoot of
+//! the thesis's controlled move, shortened to 2 s):
+//!
+//! ```
+//! use std::path::Path;
+//! use flexarm::{run, scenario};
+//!
+//! let file = Path::new("../../scenarios/default_move.toml");
+//! let loaded = scenario::load(Some(file), &["simulation.end_time=2".to_string()])?;
+//! let outcome = run::prepare(loaded)?.simulate(true)?; // in memory, nothing written
+//! let metrics = outcome.summary.metrics.as_ref().expect("a controlled move has metrics");
+//! let overshoot = metrics.joints[0].overshoot_percent.expect("joint 1 moves");
+//! assert!(overshoot >= 0.0 && overshoot < 20.0, "{overshoot} %");
+//! # Ok::<(), flexarm::error::CliError>(())
+//! ```
 
 pub mod control_build;
 pub mod error;

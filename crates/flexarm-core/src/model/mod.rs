@@ -13,3 +13,7 @@ pub mod rigid;
 pub mod scalar;
 pub mod spec;
 pub mod tip_body;
+
+pub use arm::{ArmModel, BuildError};
+pub use dynamics::{Dynamics, DynamicsError, Energy, Workspace};
+pub use spec::{ModelKind, ModelSpec};
