@@ -9,16 +9,21 @@
 //! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
 
 pub mod control_build;
+pub mod culprit;
 pub mod error;
 pub mod metrics_report;
 pub mod modes_cmd;
+pub mod out_dir;
 pub mod output;
 pub mod parquet_out;
 pub mod plot;
 pub mod plots_out;
 pub mod progress;
+pub mod run_checks;
 pub mod run_cmd;
 pub mod run_summary;
 pub mod scenario;
+pub mod show;
+pub mod signals;
 pub mod study;
 pub mod sweep;

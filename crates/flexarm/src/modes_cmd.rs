@@ -73,6 +73,13 @@ pub struct LockedReport {
     pub omega_rad_s: Vec<f64>,
     /// Hz
     pub frequency_hz: Vec<f64>,
+    /// False when the locked arm is unstable in this pose (a negative eigenvalue of its
+    /// stiffness with gravity, shown as a negative omega).
+    pub stable: bool,
+    /// Number of negative eigenvalues (unstable directions).
+    pub unstable_modes: usize,
+    /// What an unstable pose means, when it is one.
+    pub warning: Option<String>,
 }
 
 /// The thesis's optimal gear ratio `N = sqrt(J_L / J_m)` at the initial configuration.
@@ -205,11 +212,7 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
             "eigenvalues": "dimensionless (beta_k l)", "omega_rad_s": "rad/s", "frequency_hz": "Hz"
         }),
         links,
-        arm_locked: LockedReport {
-            coordinates: model.coordinate_names()[2..].to_vec(),
-            frequency_hz: hz(&lin.omega),
-            omega_rad_s: lin.omega,
-        },
+        arm_locked: locked_report(model.coordinate_names()[2..].to_vec(), lin.omega),
         gear: GearReportJson {
             load_inertia_kg_m2: g.load_inertia,
             rotor_inertia_kg_m2: g.rotor_inertia,
@@ -218,6 +221,26 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
             thesis_ratio: g.thesis,
         },
     })
+}
+
+/// The locked-arm part of the report, with the stability verdict.
+fn locked_report(coordinates: Vec<String>, omega: Vec<f64>) -> LockedReport {
+    let unstable_modes = omega.iter().filter(|w| !(**w >= 0.0)).count();
+    let warning = (unstable_modes > 0).then(|| {
+        format!(
+            "the pose is unstable with the joints locked: {unstable_modes} negative \
+             eigenvalue(s) of the stiffness with gravity (shown as negative omega): gravity \
+             buckles the links here; an arm released in this pose does not stay in it"
+        )
+    });
+    LockedReport {
+        coordinates,
+        frequency_hz: hz(&omega),
+        omega_rad_s: omega,
+        stable: unstable_modes == 0,
+        unstable_modes,
+        warning,
+    }
 }
 
 fn list(v: &[f64], digits: usize) -> String {
@@ -262,6 +285,9 @@ pub fn render_text(r: &ModesReport) -> String {
         list(&r.arm_locked.omega_rad_s, 2),
         list(&r.arm_locked.frequency_hz, 2)
     );
+    if let Some(w) = &r.arm_locked.warning {
+        s += &format!("UNSTABLE: {w}\n");
+    }
     let g = &r.gear;
     s += &format!(
         "gear ratio sqrt(J_L/J_m): joint 1 {:.1} (J_L {:.3} kg m^2), joint 2 {:.1} (J_L {:.3} kg m^2); model uses {:.0} / {:.0}, thesis {:.0} / {:.0}\n",

@@ -1,11 +1,18 @@
 //! Atomic output folders: everything is written into a temporary sibling `DIR.tmp-<pid>`
-//! and renamed over `DIR` only when complete, so `DIR` never holds a half-written run.
+//! and put at `DIR` only when complete, so `DIR` never holds a half-written run and is
+//! never missing while it is replaced ([`crate::out_dir`] has the renames, the locks and
+//! the recovery of what an interrupted run left; [`crate::signals`] removes the temporary
+//! folder on Ctrl-C or SIGTERM).
 
+use std::cell::OnceCell;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::MutexGuard;
 
 use crate::error::CliError;
+use crate::out_dir::{self, DirLock};
+use crate::signals;
 
 /// The file that marks a folder as a flexarm output (an existing folder without it is
 /// never replaced).
@@ -21,6 +28,11 @@ pub struct OutputFolder {
     parent: PathBuf,
     name: String,
     done: bool,
+    /// The lock on the temporary folder: held while this process lives, it tells other
+    /// runs the folder is not a leftover.
+    _lock: DirLock,
+    /// Interrupts wait while this is held: from the first file written until commit.
+    writing: OnceCell<MutexGuard<'static, ()>>,
 }
 
 impl OutputFolder {
@@ -28,7 +40,12 @@ impl OutputFolder {
     ///
     /// Every error here is bad input (exit code 2) and leaves nothing behind except
     /// missing parent folders that could be created.
+    ///
+    /// Under the parent folder's lock it first cleans up what interrupted runs into the
+    /// same `target` left (saying so on stderr, see [`out_dir::recover`]) and refuses
+    /// (exit 2) while another live process writes into it.
     pub fn prepare(target: &Path) -> Result<Self, CliError> {
+        signals::install();
         let shown = target.display();
         let name = target
             .file_name()
@@ -44,6 +61,12 @@ impl OutputFolder {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        let parent_lock = DirLock::wait(&parent).ok();
+        if parent_lock.is_some() {
+            for line in out_dir::recover(&parent, &name, target)? {
+                eprintln!("flexarm: {line}");
+            }
+        }
         if let Ok(meta) = fs::symlink_metadata(target) {
             if !meta.is_dir() {
                 return Err(CliError::input(format!(
@@ -61,6 +84,13 @@ impl OutputFolder {
                      not replacing it: choose another folder or remove it"
                 )));
             }
+            if let Some(ro) = out_dir::read_only_entry(target) {
+                return Err(CliError::input(format!(
+                    "--out = {shown}: the existing output is marked read-only ({}): not \
+                     replacing it: make it writable or choose another folder",
+                    ro.display()
+                )));
+            }
         }
         fs::create_dir_all(&parent).map_err(|e| {
             CliError::input(format!(
@@ -68,28 +98,52 @@ impl OutputFolder {
                 parent.display()
             ))
         })?;
-        let tmp = parent.join(format!("{name}.tmp-{}", std::process::id()));
-        if fs::symlink_metadata(&tmp).is_ok() {
-            // A leftover of an earlier process with the same id.
-            let _ = fs::remove_dir_all(&tmp);
-        }
-        fs::create_dir(&tmp).map_err(|e| {
+        // Created only now, so the parent's lock is taken here when it did not exist.
+        let _parent_lock = match parent_lock {
+            Some(l) => Some(l),
+            None => DirLock::wait(&parent).ok(),
+        };
+        let tmp = out_dir::sibling(&parent, &name, "tmp", std::process::id());
+        let not_writable = |e: std::io::Error| {
             CliError::input(format!(
                 "--out = {shown}: output folder not writable: cannot create {}: {e}",
                 tmp.display()
             ))
-        })?;
+        };
+        // A leftover of an earlier process with the same id (recovery removed it unless
+        // the parent could not be locked).
+        let _ = out_dir::remove(&tmp);
+        fs::create_dir(&tmp).map_err(not_writable)?;
+        signals::register(&tmp);
+        let lock = match DirLock::try_take(&tmp) {
+            Ok(Some(l)) => l,
+            other => {
+                let _ = fs::remove_dir_all(&tmp);
+                signals::unregister(&tmp);
+                return Err(not_writable(match other {
+                    Err(e) => e,
+                    _ => std::io::Error::other("locked by another process"),
+                }));
+            }
+        };
         Ok(Self {
             target: target.to_path_buf(),
             tmp,
             parent,
             name,
             done: false,
+            _lock: lock,
+            writing: OnceCell::new(),
         })
     }
 
     /// The temporary folder the outputs are written into before [`commit`](Self::commit).
+    ///
+    /// From the first call on, an interrupt waits until the folder is committed or
+    /// dropped (so it never removes a folder being filled); call it when the writing
+    /// starts, not before a long computation.
     pub fn staging(&self) -> &Path {
+        self.writing.get_or_init(signals::writing);
         &self.tmp
     }
 
@@ -100,7 +154,7 @@ impl OutputFolder {
 
     /// Writes one file into the temporary folder (exit code 1 on failure).
     pub fn write(&self, file: &str, bytes: &[u8]) -> Result<(), CliError> {
-        let path = self.tmp.join(file);
+        let path = self.staging().join(file);
         let io =
             |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
         let mut f = fs::File::create(&path).map_err(io)?;
@@ -110,50 +164,22 @@ impl OutputFolder {
     }
 
     /// Moves the complete temporary folder to the target, replacing an existing target
-    /// only now (exit code 1 on failure; the temporary folder is then kept and named).
+    /// only now and atomically where the platform allows ([`out_dir::replace`]); exit
+    /// code 1 on failure, the temporary folder then kept and named.
     pub fn commit(mut self) -> Result<(), CliError> {
+        let _writing = self.writing.take().unwrap_or_else(signals::writing);
+        let _parent = DirLock::wait(&self.parent).ok();
         self.done = true;
-        let keep = |what: String| {
+        let r = out_dir::replace(&self.tmp, &self.target, &self.parent, &self.name);
+        signals::unregister(&self.tmp);
+        r.map_err(|e| {
             CliError::failure(format!(
-                "{what}; the complete outputs are in {}",
+                "cannot move {} to {}: {e}; the complete outputs are in {}",
+                self.tmp.display(),
+                self.target.display(),
                 self.tmp.display()
             ))
-        };
-        if fs::symlink_metadata(&self.target).is_ok() {
-            let old = self
-                .parent
-                .join(format!("{}.old-{}", self.name, std::process::id()));
-            let _ = fs::remove_dir_all(&old);
-            fs::rename(&self.target, &old).map_err(|e| {
-                keep(format!(
-                    "cannot move the previous {} aside: {e}",
-                    self.target.display()
-                ))
-            })?;
-            if let Err(e) = fs::rename(&self.tmp, &self.target) {
-                let _ = fs::rename(&old, &self.target);
-                return Err(keep(format!(
-                    "cannot rename {} to {}: {e}",
-                    self.tmp.display(),
-                    self.target.display()
-                )));
-            }
-            if let Err(e) = fs::remove_dir_all(&old) {
-                eprintln!(
-                    "flexarm: warning: could not remove the previous outputs {}: {e}",
-                    old.display()
-                );
-            }
-        } else {
-            fs::rename(&self.tmp, &self.target).map_err(|e| {
-                keep(format!(
-                    "cannot rename {} to {}: {e}",
-                    self.tmp.display(),
-                    self.target.display()
-                ))
-            })?;
-        }
-        Ok(())
+        })
     }
 }
 
@@ -161,6 +187,7 @@ impl Drop for OutputFolder {
     fn drop(&mut self) {
         if !self.done {
             let _ = fs::remove_dir_all(&self.tmp);
+            signals::unregister(&self.tmp);
         }
     }
 }

@@ -326,7 +326,8 @@ impl Prepared {
         let progress = Progress::start(quiet);
         let result = simulate(&p.model, p.control.controller.as_ref(), &p.init, &p.opts);
         progress.finish();
-        let result = result.map_err(|e| CliError::input(e.to_string()))?;
+        let mut result = result.map_err(|e| CliError::input(e.to_string()))?;
+        crate::run_checks::check(&mut result, &p.model, &self.loaded);
         let files = output_files(&self.loaded);
         let summary = summary(p, &self.loaded, &self.hash, files, &result);
         Ok(Outcome {
@@ -337,11 +338,28 @@ impl Prepared {
     }
 }
 
+/// Refuses (exit 2) a torque table inside the folder the run replaces: the run would
+/// delete its own input and its `scenario.toml` could not reproduce it.
+fn refuse_inputs_inside(l: &Loaded, out: &Path) -> Result<(), CliError> {
+    let table = &l.scenario.control.torque_table;
+    if !table.is_empty() && crate::out_dir::is_inside(Path::new(table), out) {
+        return Err(CliError::input(format!(
+            "{}: control.torque_table = \"{table}\": lies inside --out {}, which this run \
+             replaces (the table would be deleted and the run could not be reproduced): \
+             move the table out of that folder or choose another --out",
+            l.source_of("control.torque_table"),
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `flexarm run` (or the default job).
 pub fn run(req: &RunRequest) -> Result<(), CliError> {
     let l = scenario::load(req.file, req.sets)?;
     // A bad `--out` is bad input too (exit 2), found before the simulation runs.
     let prepared = prepare(l)?;
+    refuse_inputs_inside(&prepared.loaded, &req.out)?;
     let folder = OutputFolder::prepare(&req.out)?;
     let o = prepared.simulate(req.quiet)?;
     let (l, s, result) = (&o.prepared.loaded, &o.summary, &o.result);

@@ -1,6 +1,10 @@
 //! Initial states: undeformed, static equilibrium under gravity, or explicit.
 
+use super::validity::{beyond_bound, worst_tip, Excess};
 use crate::model::arm::ArmModel;
+
+/// Newton iterations of the static equilibrium before it counts as not converged.
+pub const MAX_NEWTON: usize = 30;
 
 /// How the elastic coordinates start.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +39,37 @@ pub enum InitialError {
     NonFinite,
     /// The elastic stiffness (with gravity) is singular: no unique equilibrium.
     Singular,
+    /// Newton's method did not reach the static equilibrium.
+    NotConverged {
+        /// Norm of the elastic generalized force left (SI).
+        residual: f64,
+        /// Newton iterations done.
+        iterations: usize,
+        /// The field closest to its small-deflection bound: its stiffness is the key most
+        /// likely responsible.
+        worst: Option<Excess>,
+    },
+    /// The static equilibrium deflects a link beyond the small-deflection bound
+    /// ([`super::validity`]): the model is not valid for this arm under gravity.
+    BeyondSmallDeflection {
+        /// The field furthest beyond its bound.
+        excess: Excess,
+        /// Norm of the elastic generalized force left (SI).
+        residual: f64,
+        /// Whether Newton's method had converged.
+        converged: bool,
+    },
+}
+
+impl InitialError {
+    /// The scenario key most likely responsible, when there is one.
+    pub fn likely_key(&self) -> Option<&'static str> {
+        match self {
+            Self::NotConverged { worst, .. } => worst.as_ref().map(Excess::key),
+            Self::BeyondSmallDeflection { excess, .. } => Some(excess.key()),
+            _ => None,
+        }
+    }
 }
 
 impl std::fmt::Display for InitialError {
@@ -48,6 +83,34 @@ impl std::fmt::Display for InitialError {
             Self::Singular => {
                 f.write_str("static equilibrium: the stiffness with gravity is singular")
             }
+            Self::NotConverged {
+                residual,
+                iterations,
+                worst,
+            } => {
+                write!(
+                    f,
+                    "static equilibrium not reached: residual {residual:.3e} (SI) after \
+                     {iterations} Newton steps"
+                )?;
+                if let Some(w) = worst {
+                    write!(f, "; {w}")?;
+                }
+                Ok(())
+            }
+            Self::BeyondSmallDeflection {
+                excess,
+                residual,
+                converged,
+            } => write!(
+                f,
+                "static equilibrium under gravity ({}, residual {residual:.3e}): {excess}",
+                if *converged {
+                    "converged"
+                } else {
+                    "not converged"
+                }
+            ),
         }
     }
 }
@@ -77,7 +140,23 @@ pub fn initial_state(
             q[2..].copy_from_slice(v);
         }
         InitialFlex::Static => {
-            let (r, it) = static_equilibrium(model, &mut q)?;
+            let (r, it, converged) = static_equilibrium(model, &mut q)?;
+            let o = model.dynamics.observe(&q);
+            let lengths = [model.params.link1.length, model.params.link2.length];
+            if let Some(excess) = beyond_bound(o.tip_deflection, o.tip_twist, lengths) {
+                return Err(InitialError::BeyondSmallDeflection {
+                    excess,
+                    residual: r,
+                    converged,
+                });
+            }
+            if !converged {
+                return Err(InitialError::NotConverged {
+                    residual: r,
+                    iterations: it,
+                    worst: worst_tip(o.tip_deflection, o.tip_twist, lengths),
+                });
+            }
             residual = Some(r);
             iterations = it;
         }
@@ -108,7 +187,7 @@ pub fn static_configuration(
     }
     let mut q = vec![0.0; model.dof()];
     q[..2].copy_from_slice(&joints);
-    let (residual, _) = static_equilibrium(model, &mut q)?;
+    let (residual, _, _) = static_equilibrium(model, &mut q)?;
     if q.iter().any(|x| !x.is_finite()) {
         return Err(InitialError::NonFinite);
     }
@@ -116,26 +195,27 @@ pub fn static_configuration(
 }
 
 /// Newton's method on the elastic rows of dV/dq (gravity + strain) with the joints
-/// fixed; the Hessian comes from dual numbers. Returns the final residual norm and
-/// the number of iterations.
-fn static_equilibrium(model: &ArmModel, q: &mut [f64]) -> Result<(f64, usize), InitialError> {
+/// fixed; the Hessian comes from dual numbers. Returns the final residual norm, the
+/// number of iterations and whether the residual met the tolerance.
+fn static_equilibrium(model: &ArmModel, q: &mut [f64]) -> Result<(f64, usize, bool), InitialError> {
     let d = &model.dynamics;
     let n = d.dof();
     let ne = n - 2;
     if ne == 0 {
-        return Ok((0.0, 0));
+        return Ok((0.0, 0, true));
     }
     let mut norm = f64::INFINITY;
-    for it in 0..30 {
+    for it in 0..MAX_NEWTON {
         let (grad, hess) = d.elastic_potential_derivatives(q);
         norm = grad.norm();
-        if norm < 1e-13 * (1.0 + hess.amax()) || it == 29 {
-            return Ok((norm, it));
+        let converged = norm < 1e-13 * (1.0 + hess.amax());
+        if converged || it + 1 == MAX_NEWTON {
+            return Ok((norm, it, converged));
         }
         let step = hess.lu().solve(&grad).ok_or(InitialError::Singular)?;
         for i in 0..ne {
             q[i + 2] -= step[i];
         }
     }
-    Ok((norm, 30))
+    Ok((norm, MAX_NEWTON, false))
 }

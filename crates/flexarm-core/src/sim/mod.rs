@@ -10,6 +10,7 @@ mod initial;
 mod sample;
 mod simulate;
 mod torque_table;
+pub mod validity;
 
 pub use arm_system::ArmSystem;
 pub use controller::{Controller, OpenLoop, Passive};

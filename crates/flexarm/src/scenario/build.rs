@@ -9,7 +9,7 @@ use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec, MAX_MODES};
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::sim::{
-    initial_state, InitialFlex, InitialState, MethodChoice, SimOptions, TorqueTable,
+    initial_state, InitialError, InitialFlex, InitialState, MethodChoice, SimOptions, TorqueTable,
 };
 
 use super::load::Loaded;
@@ -119,7 +119,20 @@ pub fn build_model(l: &Loaded) -> Result<ArmModel, CliError> {
         mode_family,
         damping_ratio: m.damping_ratio,
     };
-    ArmModel::new(&params, &spec, joints).map_err(|e| CliError::input(format!("{}: {e}", l.label)))
+    ArmModel::new(&params, &spec, joints).map_err(|e| {
+        let why = match crate::culprit::most_deviant(l, crate::culprit::ARM, &[]) {
+            Some(c) => format!(
+                "{}: {} = {}: the model cannot be built with this value ({e}); allowed are \
+                 values the mode shapes can resolve (the preset has {})",
+                l.source_of(&c.key),
+                c.key,
+                crate::show::num(c.value),
+                crate::show::num(c.preset)
+            ),
+            None => format!("{}: {e}", l.label),
+        };
+        CliError::input(why)
+    })
 }
 
 /// Checks `[simulation]`.
@@ -227,6 +240,30 @@ pub fn read_table(l: &Loaded, path: &Path) -> Result<TorqueTable, CliError> {
     })
 }
 
+/// An initial state that cannot be made: a static equilibrium beyond the model's
+/// small-deflection range is bad input (exit 2: the input makes the model meaningless),
+/// an unconverged one a numerical failure (exit 1, nothing computed yet); both name the
+/// key most likely responsible and its value.
+fn initial_error(l: &Loaded, e: &InitialError) -> CliError {
+    let flex = &l.scenario.initial.flex;
+    let Some(key) = e.likely_key() else {
+        return CliError::input(format!("{}: initial.flex = \"{flex}\": {e}", l.label));
+    };
+    let value = crate::culprit::value_of(l, key).unwrap_or_default();
+    match e {
+        InitialError::BeyondSmallDeflection { .. } => CliError::input(format!(
+            "{}: {key} = {value}: too soft for this arm: {e} (see docs/model.md); \
+             allowed are values that keep the static deflection within the bound: raise \
+             {key}, lower payload.mass, or start from initial.flex = \"undeformed\"",
+            l.source_of(key)
+        )),
+        _ => CliError::failure(format!(
+            "{}: initial.flex = \"{flex}\": {e}; likely key: {key} = {value}; nothing written",
+            l.label
+        )),
+    }
+}
+
 /// Checks a complete scenario and builds everything a run needs.
 pub fn build(l: &Loaded) -> Result<Resolved, CliError> {
     let s = &l.scenario;
@@ -249,17 +286,24 @@ pub fn build(l: &Loaded) -> Result<Resolved, CliError> {
     } else {
         Some(read_table(l, Path::new(&s.control.torque_table))?)
     };
+    if s.control.kind == "ffc" && model.dof() == 2 {
+        return Err(err(
+            l,
+            "control.kind",
+            "\"ffc\"",
+            &format!(
+                "does not apply to model.kind = \"{}\": FFC feeds back the elastic \
+                 coordinates and this model has none (allowed for tt, ttel, ttfel, tftfel)",
+                s.model.kind
+            ),
+        ));
+    }
     let control =
         control_build::build(&s.control, &s.trajectory, &model, table.as_ref(), &l.label)?;
     if let Some(period) = control.sample_period {
         opts.solver.max_step = Some(opts.solver.max_step.map_or(period, |h| h.min(period)));
     }
-    let init = initial_state(&model, &flex, [0.0; 2]).map_err(|e| {
-        CliError::input(format!(
-            "{}: initial.flex = \"{}\": {e}",
-            l.label, s.initial.flex
-        ))
-    })?;
+    let init = initial_state(&model, &flex, [0.0; 2]).map_err(|e| initial_error(l, &e))?;
     Ok(Resolved {
         model,
         opts,

@@ -341,6 +341,47 @@ pub const KEYS: &[Key] = &[
     },
 ];
 
+/// The documented shape of an array-valued key.
+pub struct ArrayForm {
+    /// Outer length.
+    pub len: usize,
+    /// Length of each row for arrays of rows (`payload.inertia`).
+    pub rows: Option<usize>,
+    /// How messages state it, e.g. `2 numbers (deg)`.
+    pub text: &'static str,
+}
+
+impl ArrayForm {
+    /// Whether `v` has this shape (the element types are checked separately).
+    pub fn fits(&self, v: &toml::Value) -> bool {
+        let Some(a) = v.as_array() else {
+            return false;
+        };
+        a.len() == self.len
+            && self
+                .rows
+                .is_none_or(|n| a.iter().all(|r| r.as_array().is_some_and(|r| r.len() == n)))
+    }
+}
+
+/// The fixed shape of `path`, for the keys that have one.
+pub fn array_form(path: &str) -> Option<ArrayForm> {
+    let (len, rows, text) = match path {
+        "trajectory.start_deg" | "trajectory.goal_deg" | "initial.joints_deg" => {
+            (2, None, "2 numbers (deg), joints 1 and 2, e.g. [15, 15]")
+        }
+        "control.kp" | "control.kv" => (2, None, "2 numbers, joints 1 and 2, e.g. [40, 2]"),
+        "payload.offset" => (3, None, "3 numbers (m), x3, y3, z3, e.g. [0, 0.08, 0]"),
+        "payload.inertia" => (
+            3,
+            Some(3),
+            "3 rows of 3 numbers (kg m^2), e.g. [[0.001, 0, 0], [0, 0.001, 0], [0, 0, 0.001]]",
+        ),
+        _ => return None,
+    };
+    Some(ArrayForm { len, rows, text })
+}
+
 /// The documentation of `path`, if it is a key.
 pub fn doc(path: &str) -> Option<&'static str> {
     KEYS.iter().find(|k| k.path == path).map(|k| k.doc)

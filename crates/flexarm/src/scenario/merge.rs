@@ -3,7 +3,7 @@
 
 use toml::{Table, Value};
 
-use super::keys::known;
+use super::keys::{array_form, known};
 
 fn join(prefix: &str, k: &str) -> String {
     if prefix.is_empty() {
@@ -37,12 +37,21 @@ fn floats(v: &Value) -> Value {
 
 /// `v` converted to the type of `base`, or an error naming `path`.
 fn coerce(base: &Value, v: &Value, path: &str) -> Result<Value, String> {
+    if let Some(form) = array_form(path) {
+        if !form.fits(v) {
+            return Err(format!("{path} = {v}: must be {}", form.text));
+        }
+    }
+    coerce_inner(base, v, path)
+}
+
+fn coerce_inner(base: &Value, v: &Value, path: &str) -> Result<Value, String> {
     match (base, v) {
         (Value::Float(_), Value::Integer(i)) => Ok(Value::Float(*i as f64)),
         (Value::Array(b), Value::Array(a)) => match b.first() {
             Some(t) => a
                 .iter()
-                .map(|x| coerce(t, x, path))
+                .map(|x| coerce_inner(t, x, path))
                 .collect::<Result<Vec<_>, _>>()
                 .map(Value::Array),
             None => Ok(floats(v)),
@@ -124,6 +133,32 @@ pub fn merge(base: &mut Table, over: &Table, prefix: &str) -> Result<(), String>
     Ok(())
 }
 
+/// Why a number-looking `val` cannot be a value: beyond the range of 64-bit floats
+/// (`1e400`) or of 64-bit integers (an integer literal with too many digits).
+fn out_of_range(val: &str) -> Option<String> {
+    let t = val.replace('_', "");
+    let digits = t.strip_prefix(['+', '-']).unwrap_or(&t);
+    if digits.is_empty() || !digits.starts_with(|c: char| c.is_ascii_digit() || c == '.') {
+        return None;
+    }
+    if digits.bytes().all(|b| b.is_ascii_digit()) {
+        return t.parse::<i64>().is_err().then(|| {
+            format!(
+                "out of range: integers must lie within {} to {} (write {val}.0 for a number)",
+                i64::MIN,
+                i64::MAX
+            )
+        });
+    }
+    let x: f64 = t.parse().ok()?;
+    x.is_infinite().then(|| {
+        format!(
+            "out of range: numbers must be finite, at most {:e} in magnitude (write inf for infinity where allowed)",
+            f64::MAX
+        )
+    })
+}
+
 /// Parses `KEY=VALUE` into a one-key nested table; VALUE is a TOML value, or a bare word
 /// taken as a string (`model.kind=rr`).
 pub fn parse_set(s: &str) -> Result<(String, Table), String> {
@@ -137,13 +172,28 @@ pub fn parse_set(s: &str) -> Result<(String, Table), String> {
             "--set {s}: KEY must be a dotted path like payload.mass"
         ));
     }
+    if val.contains(['\n', '\r']) {
+        return Err(format!(
+            "--set {}: VALUE spans several lines: give one value per --set \
+             (--set KEY=VALUE --set KEY2=VALUE2)",
+            s.escape_debug()
+        ));
+    }
+    if let Some(why) = out_of_range(val) {
+        return Err(format!("--set {s}: {key} = {val}: {why}"));
+    }
     let value = match toml::from_str::<Table>(&format!("v = {val}")) {
-        Ok(mut t) => t.remove("v").unwrap_or(Value::String(val.into())),
+        Ok(mut t) if t.len() == 1 => t.remove("v").unwrap_or(Value::String(val.into())),
+        Ok(_) => {
+            return Err(format!(
+                "--set {s}: VALUE must be one TOML value (give each key its own --set)"
+            ))
+        }
         Err(e) => {
             let bare = !val.is_empty()
                 && val
                     .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "-_./".contains(c));
+                    .all(|c| c.is_alphanumeric() || "-_./".contains(c));
             if bare {
                 Value::String(val.into())
             } else {

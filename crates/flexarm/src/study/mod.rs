@@ -34,7 +34,7 @@ pub struct StudyArgs {
     /// A reduced set (two payloads, fewer bisection steps, shorter runs): well under a minute.
     #[arg(long)]
     pub quick: bool,
-    /// Parallel runs; default: the number of available cores.
+    /// Parallel runs (1 to 1024, at most one per run); default: the number of available cores.
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Print nothing but errors.
@@ -54,13 +54,15 @@ pub fn run(args: &StudyArgs) -> Result<(), CliError> {
             STUDIES.join(", ")
         )));
     }
+    let max = crate::sweep::MAX_JOBS;
     let jobs = match args.jobs {
-        Some(0) => {
-            return Err(CliError::input(
-                "--jobs = 0: must be a whole number of parallel runs, at least 1",
-            ))
+        Some(n) if (1..=max).contains(&n) => n,
+        Some(n) => {
+            return Err(CliError::input(format!(
+                "--jobs {n}: allowed are 1 to {max} (runs in parallel; more than the study's \
+                 runs are not started)"
+            )))
         }
-        Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from(STUDY_OUT));

@@ -101,6 +101,8 @@ pub fn run_case(case: &Case) -> Result<CaseResult, CliError> {
 /// Runs `cases` on `jobs` threads with a progress bar (unless `quiet` or stderr is not a
 /// terminal); results in the order of `cases`.
 pub fn run_cases(cases: &[Case], jobs: usize, quiet: bool) -> Result<Vec<CaseResult>, CliError> {
+    // No more threads than runs.
+    let jobs = jobs.clamp(1, cases.len().max(1));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
