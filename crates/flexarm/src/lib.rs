@@ -27,9 +27,11 @@
 //! ```
 
 pub mod control_build;
+pub mod culprit;
 pub mod error;
 pub mod metrics_report;
 pub mod modes_cmd;
+pub mod out_dir;
 pub mod output;
 pub mod parquet_out;
 pub mod plot;
@@ -39,7 +41,10 @@ pub mod run;
 /// The former name of [`run`], kept so that code written against it still compiles.
 #[doc(hidden)]
 pub use self::run as run_cmd;
+pub mod run_checks;
 pub mod run_summary;
 pub mod scenario;
+pub mod show;
+pub mod signals;
 pub mod study;
 pub mod sweep;

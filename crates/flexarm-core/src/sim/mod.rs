@@ -8,6 +8,7 @@ mod arm_system;
 mod initial;
 mod sample;
 mod simulate;
+pub mod validity;
 
 /// The controller trait and the open-loop drivers live in [`crate::control`]; re-exported here
 /// for code written against `sim::Controller`.
