@@ -65,6 +65,26 @@ fn bench(c: &mut Criterion) {
         });
     }
     jac.finish();
+    let mut jac = c.benchmark_group("state_jacobian_from_mass");
+    for (name, m) in &models {
+        let (q, qd) = state(m);
+        let mut ws = m.dynamics.workspace();
+        let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
+        jac.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                m.dynamics
+                    .state_jacobian_from_mass(
+                        black_box(&q),
+                        black_box(&qd),
+                        [1.0, 0.5],
+                        &mut ws,
+                        &mut j,
+                    )
+                    .unwrap()
+            })
+        });
+    }
+    jac.finish();
 }
 
 criterion_group! {

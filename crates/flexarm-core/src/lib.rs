@@ -55,6 +55,7 @@
 // mirroring the sums in the equations; iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod benchmark;
 pub mod control;
 pub mod integrate;
 pub mod metrics;

@@ -10,6 +10,7 @@ use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 use num_dual::Dual64;
 
 use super::inertia::{ElasticData, MassData};
+use super::inverse_dynamics::inverse_dynamics;
 use super::kinematics::Geometry;
 use super::mass_bias::{evaluate, evaluate_forces, Terms};
 use super::scalar::Real;
@@ -35,6 +36,8 @@ pub struct Workspace {
     dual: Terms<Dual64>,
     q_dual: Vec<Dual64>,
     qd_dual: Vec<Dual64>,
+    qdd_dual: Vec<Dual64>,
+    r_dual: Vec<Dual64>,
     chol: Option<Cholesky<f64, Dyn>>,
     spare: DMatrix<f64>,
     rhs: DVector<f64>,
@@ -92,6 +95,8 @@ impl Dynamics {
             dual: Terms::new(n),
             q_dual: vec![Dual64::from(0.0); n],
             qd_dual: vec![Dual64::from(0.0); n],
+            qdd_dual: vec![Dual64::from(0.0); n],
+            r_dual: vec![Dual64::from(0.0); n],
             chol: None,
             spare: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),
@@ -208,8 +213,59 @@ impl Dynamics {
     }
 
     /// Jacobian of the state equations `x' = [qdot, qddot(q, qdot)]` with respect to
-    /// x = [q, qdot] at fixed joint torques, by forward-mode AD; `jac` is 2n x 2n.
+    /// x = [q, qdot] at fixed joint torques, exact (forward-mode AD); `jac` is 2n x 2n.
+    ///
+    /// With `r(q, qdot, qddot) = M qddot + h` ([`inverse_dynamics`]) and `r = Q` fixed,
+    /// `d qddot/dx = -M^-1 dr/dx` at `qddot = qddot(x)`: one dual pass of the O(n) inverse
+    /// dynamics per column and one factorization of M for all of them.
     pub fn state_jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: [f64; 2],
+        ws: &mut Workspace,
+        jac: &mut DMatrix<f64>,
+    ) -> Result<(), DynamicsError> {
+        let n = self.dof();
+        let mut qdd = [0.0; super::inertia::MAX_DOF];
+        self.forward(q, qd, tau, ws, &mut qdd)?;
+        jac.fill(0.0);
+        for i in 0..n {
+            jac[(i, n + i)] = 1.0;
+            ws.qdd_dual[i] = Dual64::from(qdd[i]);
+        }
+        let (g, md, ed) = (&self.geometry, &self.mass, &self.elastic);
+        for dir in 0..2 * n {
+            for i in 0..n {
+                ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
+                ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
+            }
+            inverse_dynamics(
+                g,
+                md,
+                ed,
+                self.gravity,
+                &ws.q_dual,
+                &ws.qd_dual,
+                &ws.qdd_dual,
+                &mut ws.dual,
+                &mut ws.r_dual,
+            );
+            for r in 0..n {
+                ws.rhs[r] = -ws.r_dual[r].eps;
+            }
+            solve(ws);
+            for r in 0..n {
+                jac[(n + r, dir)] = ws.rhs[r];
+            }
+        }
+        Ok(())
+    }
+
+    /// The same Jacobian as [`state_jacobian`](Self::state_jacobian) by an independent route:
+    /// one dual pass of M and h per column, `d qddot = M^-1 (-dh - dM qddot)` (O(n^2) per
+    /// column; kept as the cross-check of the fast path).
+    pub fn state_jacobian_from_mass(
         &self,
         q: &[f64],
         qd: &[f64],

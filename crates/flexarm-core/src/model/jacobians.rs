@@ -102,19 +102,36 @@ impl Geometry {
         trig: &[(S, S); 6],
         buf: &mut [Dual2<S>],
     ) -> PoseRates<S> {
-        for ((b, qi), vi) in buf.iter_mut().zip(q).zip(qd) {
-            *b = Dual2::new(*qi, *vi, S::zero());
+        self.pose_motion(q, qd, None, trig, buf)
+    }
+
+    /// Pose, rates and accelerations at (q, qdot, qddot): like [`pose_rates`](Self::pose_rates),
+    /// but the `bias` fields hold the full accelerations `J qddot + Jdot qdot` when `qdd` is
+    /// given (the second-order dual number is seeded along `s -> q + s qdot + s^2/2 qddot`).
+    pub fn pose_motion<S: Real>(
+        &self,
+        q: &[S],
+        qd: &[S],
+        qdd: Option<&[S]>,
+        trig: &[(S, S); 6],
+        buf: &mut [Dual2<S>],
+    ) -> PoseRates<S> {
+        for (i, (b, (qi, vi))) in buf.iter_mut().zip(q.iter().zip(qd)).enumerate() {
+            let ai = qdd.map_or(S::zero(), |a| a[i]);
+            *b = Dual2::new(*qi, *vi, ai);
         }
-        // The angles are linear in q: along s -> q + s qdot their rate is `w` and
-        // their second derivative 0, so sin -> (s, c w, -s w^2), cos -> (c, -s w, -c w^2).
+        // The angles are linear in q: along the seeded curve their rate is `w` and their
+        // second derivative `al` (0 without qdd), so sin -> (s, c w, -s w^2 + c al) and
+        // cos -> (c, -s w, -c w^2 - s al).
         let rates = self.angles(qd);
+        let accels = qdd.map_or([S::zero(); 6], |a| self.angles(a));
         let mut dtrig = [(Dual2::from_re(S::zero()), Dual2::from_re(S::zero())); 6];
         for k in 0..6 {
             let (s, c) = trig[k];
-            let w = rates[k];
+            let (w, al) = (rates[k], accels[k]);
             dtrig[k] = (
-                Dual2::new(s, c * w, -s * w * w),
-                Dual2::new(c, -s * w, -c * w * w),
+                Dual2::new(s, c * w, -s * w * w + c * al),
+                Dual2::new(c, -s * w, -c * w * w - s * al),
             );
         }
         let p = self.pose_with_trig(&buf[..q.len()], &dtrig);

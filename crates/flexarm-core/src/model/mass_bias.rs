@@ -71,6 +71,11 @@ impl<S: Real> Terms<S> {
         self.cols.len()
     }
 
+    /// The pose-column and second-order dual scratch (for [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics)).
+    pub(crate) fn scratch(&mut self) -> (&mut [PoseTangent<S>], &mut [Dual2<S>]) {
+        (&mut self.cols, &mut self.buf2)
+    }
+
     /// Total bias force h = coriolis + gravity + elastic + damping, into `out`.
     pub fn bias_into(&self, out: &mut DVector<S>) {
         for i in 0..self.dof() {

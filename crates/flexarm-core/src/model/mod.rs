@@ -3,6 +3,7 @@ pub mod arm;
 pub mod dynamics;
 pub mod geometric_jacobian;
 pub mod inertia;
+pub mod inverse_dynamics;
 pub mod jacobians;
 pub mod kinematics;
 pub mod layout;

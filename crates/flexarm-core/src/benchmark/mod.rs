@@ -1,0 +1,5 @@
+//! Benchmark cases of the integrators: arms, initial states and controllers built in
+//! code, shared by the benches, the `auto` rule's tests and the table in
+//! `docs/integrators.md`.
+
+pub mod fall;

@@ -1,0 +1,150 @@
+//! Inverse dynamics `r(q, qdot, qddot) = M(q) qddot + h(q, qdot)` without forming M.
+//!
+//! Every Lagrange term of `mass_bias.rs` has the form `x_j . (W xddot_b)` with the bias
+//! acceleration `xddot_b = Jdot qdot`; since `M_jk qddot_k = x_j . (W x_k) qddot_k`, the sum
+//! `M qddot + h` is the same expression with the *full* acceleration `J qddot + Jdot qdot` in
+//! place of the bias. That acceleration comes from the same second-order dual number as the
+//! bias, seeded along `s -> q + s qdot + s^2/2 qddot` ([`Geometry::pose_motion`]). The cost is
+//! O(n) in the number of coordinates (forming M is O(n^2)), which makes it the cheap way to the
+//! state Jacobian: at fixed torques, `d qddot/dx = -M^-1 dr/dx` at `qddot = qddot(x)`, one
+//! factorization of M for all columns. Generic over the scalar like the rest of the physics.
+
+use nalgebra::Vector3;
+
+use super::inertia::{ElasticData, MassData};
+use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
+use super::mass_bias::Terms;
+use super::scalar::{c, Real};
+use super::spec::MAX_MODES;
+
+/// Writes `r = M(q) qdd + h(q, qd)` (generalized forces, SI per coordinate) into `out`
+/// (length dof), using the column and dual scratch of `t` (its M and force fields are left
+/// unchanged).
+#[allow(clippy::too_many_arguments)]
+pub fn inverse_dynamics<S: Real>(
+    geo: &Geometry,
+    md: &MassData,
+    ed: &ElasticData,
+    gravity: f64,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    t: &mut Terms<S>,
+    out: &mut [S],
+) {
+    let n = t.dof();
+    let trig = geo.angles(q).map(|a| a.sin_cos());
+    let (cols, buf2) = t.scratch();
+    let motion = geo.pose_motion(q, qd, Some(qdd), &trig, buf2);
+    geo.pose_columns(&motion.pose, cols);
+    let acc = &motion.bias;
+    let g = c::<S>(gravity);
+    let lay = &geo.layout;
+    for r in out.iter_mut().take(n) {
+        *r = S::zero();
+    }
+
+    // Link translation: r_j += sum_a x_a,j . (sum_b G_ab xddot_b) + g sum_a G_0a x_a,j.z
+    for l in 0..2 {
+        let na = 2 + lay.bending[l];
+        let gram = &md.link_gram[l];
+        let mut y = [Vector3::<S>::zeros(); super::kinematics::MAX_OBJECTS];
+        for a in 0..na {
+            for b in 0..na {
+                y[a] += acc.objects[l][b] * c::<S>(gram[a][b]);
+            }
+        }
+        for j in 0..n {
+            let mut s = S::zero();
+            let mut grav = S::zero();
+            for a in 0..na {
+                let x = &cols[j].objects[l][a];
+                s += x.dot(&y[a]);
+                grav += x.z * gram[0][a];
+            }
+            out[j] += s + grav * g;
+        }
+    }
+
+    // Point masses: housing at p1 (origin of link 2) and payload CG.
+    for (mass, point, ddot) in [
+        (md.housing_mass, 0, acc.objects[1][0]),
+        (md.payload_mass, 1, acc.payload),
+    ] {
+        for j in 0..n {
+            let x = if point == 0 {
+                cols[j].objects[1][0]
+            } else {
+                cols[j].payload
+            };
+            out[j] += (x.dot(&ddot) + x.z * g) * mass;
+        }
+    }
+
+    // Rigid rotations: Omega_j . (I Omegadot + Omega x I Omega).
+    let mut housing = nalgebra::Matrix3::zeros();
+    housing[(0, 0)] = md.housing_inertia;
+    for (f, inertia) in [
+        (FRAME_HOUSING, housing),
+        (FRAME_PAYLOAD, md.payload_inertia),
+    ] {
+        let i_s = inertia.map(c::<S>);
+        let w = motion.velocity.omega[f];
+        let euler = i_s * acc.omega[f] + w.cross(&(i_s * w));
+        for j in 0..n {
+            out[j] += cols[j].omega[f].dot(&euler);
+        }
+    }
+
+    // Torsion: u = [Omega_y, adot_1..], T = 1/2 u^T Gt u;
+    // r_j += U_j . (Gt udot) + Omega_j . (Omega x e_y) (Gt u)_0.
+    for (l, f) in [(0, FRAME_LINK1), (1, FRAME_LINK2)] {
+        let nt = lay.torsion[l];
+        let gt = &md.torsion_gram[l];
+        let w = motion.velocity.omega[f];
+        let mut u = [S::zero(); MAX_MODES + 1];
+        let mut ud = [S::zero(); MAX_MODES + 1];
+        u[0] = w.y;
+        ud[0] = acc.omega[f].y;
+        for k in 0..nt {
+            u[1 + k] = qd[lay.twist(l, k)];
+            ud[1 + k] = qdd[lay.twist(l, k)];
+        }
+        let mut spin = S::zero();
+        let mut gud = [S::zero(); MAX_MODES + 1];
+        for a in 0..=nt {
+            for b in 0..=nt {
+                gud[a] += ud[b] * gt[a][b];
+            }
+            spin += u[a] * gt[0][a];
+        }
+        let gyro = w.cross(&Vector3::y());
+        for j in 0..n {
+            out[j] += cols[j].omega[f].y * gud[0] + cols[j].omega[f].dot(&gyro) * spin;
+        }
+        for k in 0..nt {
+            out[lay.twist(l, k)] += gud[1 + k];
+        }
+    }
+
+    // Reflected rotor and hub inertias, stiffness and damping.
+    out[0] += qdd[0] * md.joint_inertia[0];
+    out[1] += qdd[1] * md.joint_inertia[1];
+    for l in 0..2 {
+        for (count, stiff, first) in [
+            (lay.bending[l], &ed.bending[l], lay.bend(l, 0)),
+            (lay.torsion[l], &ed.torsion[l], lay.twist(l, 0)),
+        ] {
+            for j in 0..count {
+                let mut f = S::zero();
+                for k in 0..count {
+                    f += q[first + k] * stiff[j][k];
+                }
+                out[first + j] += f;
+            }
+        }
+    }
+    for i in 0..n {
+        out[i] += qd[i] * ed.damping[i];
+    }
+}
