@@ -2,4 +2,5 @@
 //! code, shared by the benches, the `auto` rule's tests and the table in
 //! `docs/integrators.md`.
 
+pub mod cases;
 pub mod fall;

@@ -3,14 +3,16 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// The integration methods, all provided by diffsol 0.19.
+/// The integration methods: four from diffsol 0.19, a high-order explicit pair from
+/// differential-equations 0.7.
 ///
-/// | name       | diffsol solver        | order        | stability                     |
+/// | name       | solver                | order        | stability                     |
 /// |------------|-----------------------|--------------|-------------------------------|
 /// | `bdf`      | variable-order BDF    | 1-5          | A-stable only at orders 1-2   |
 /// | `esdirk34` | ESDIRK 3(4)           | 3 (emb. 4)   | L-stable                      |
 /// | `trbdf2`   | TR-BDF2               | 2 (emb. 3)   | L-stable                      |
 /// | `rk`       | Tsitouras 5(4) (ERK)  | 5 (emb. 4)   | explicit: not for stiff modes |
+/// | `vern8`    | Verner 8(7), 13 stages| 8 (emb. 7)   | explicit                      |
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
@@ -25,19 +27,23 @@ pub enum Method {
     /// Tsitouras 5(4) explicit Runge-Kutta (name `rk`). No Jacobian, no linear solves; the
     /// step is limited by stability to about `3.5 / |lambda_max|` on stiff problems.
     Tsit45,
+    /// Verner's 8(7) pair with 13 stages and an order-8 continuous extension (8 more stages
+    /// per accepted step). From the `differential-equations` crate (`rkv878e`).
+    Vern8,
 }
 
 impl Method {
     /// All methods, in the order of [`Method::NAMES`].
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
         Method::Tsit45,
+        Method::Vern8,
     ];
 
     /// The accepted names, in the order of [`Method::ALL`].
-    pub const NAMES: [&'static str; 4] = ["bdf", "esdirk34", "trbdf2", "rk"];
+    pub const NAMES: [&'static str; 5] = ["bdf", "esdirk34", "trbdf2", "rk", "vern8"];
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -46,12 +52,13 @@ impl Method {
             Method::Esdirk34 => "esdirk34",
             Method::TrBdf2 => "trbdf2",
             Method::Tsit45 => "rk",
+            Method::Vern8 => "vern8",
         }
     }
 
     /// True for the methods that solve a nonlinear system per step and use the Jacobian.
     pub fn is_implicit(self) -> bool {
-        !matches!(self, Method::Tsit45)
+        !matches!(self, Method::Tsit45 | Method::Vern8)
     }
 
     /// Classical order of the propagated solution (the maximum order for BDF).
@@ -61,6 +68,7 @@ impl Method {
             Method::Esdirk34 => 3,
             Method::TrBdf2 => 2,
             Method::Tsit45 => 5,
+            Method::Vern8 => 8,
         }
     }
 }
@@ -94,7 +102,7 @@ impl std::error::Error for ParseMethodError {}
 impl FromStr for Method {
     type Err = ParseMethodError;
 
-    /// Parses one of `bdf`, `esdirk34`, `trbdf2`, `rk` (ASCII case-insensitive, surrounding
+    /// Parses one of `bdf`, `esdirk34`, `trbdf2`, `rk`, `vern8` (ASCII case-insensitive, surrounding
     /// whitespace ignored).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let key = s.trim().to_ascii_lowercase();

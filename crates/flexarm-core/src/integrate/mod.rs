@@ -1,5 +1,5 @@
 //! Time integration of `x' = f(t, x)` with diffsol's BDF, SDIRK and explicit Runge-Kutta
-//! solvers.
+//! solvers and the high-order explicit pairs DOP853 and Verner 8(7) of `differential-equations`.
 //!
 //! A system implements [`OdeSystem`] (right-hand side, optional analytic Jacobian, optional
 //! per-step check). [`integrate`] runs one [`Method`] from `t_out[0]` to the last output time
@@ -27,8 +27,10 @@
 
 mod diffsol_driver;
 mod equations;
+mod erk_driver;
 mod method;
 mod options;
+mod probe;
 mod run;
 mod solution;
 mod stats;
@@ -38,6 +40,7 @@ use std::ops::ControlFlow;
 
 pub use method::{Method, ParseMethodError};
 pub use options::{SolverOptions, MIN_RTOL};
+pub use probe::{fastest, probe, ProbeCosts, ProbeResult};
 pub use run::STEP_COLLAPSE;
 pub use solution::{IntegrateError, RunReport, Solution, Status};
 pub use stats::SolverStats;

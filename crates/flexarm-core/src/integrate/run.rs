@@ -6,8 +6,11 @@ use std::time::Instant;
 
 use diffsol::{NalgebraLU, OdeBuilder, OdeSolverMethod, OdeSolverProblem, OdeSolverState, Tableau};
 
+use differential_equations::methods::{Adaptive, ExplicitRungeKutta as DeErk, Ordinary};
+
 use super::diffsol_driver::{drive, Drive, Sink};
 use super::equations::{Equations, M};
+use super::erk_driver::drive_erk;
 use super::method::Method;
 use super::options::SolverOptions;
 use super::solution::{IntegrateError, RunReport, Status};
@@ -93,6 +96,38 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
         return Ok(finish(report));
     }
 
+    if let Some(solver) = ExplicitPair::of(method) {
+        let mut d = Drive {
+            t_out,
+            max_step: options.max_step,
+            max_steps: options.max_steps,
+            h_min,
+            sink,
+            next: 1,
+            t_last: t0,
+        };
+        let outcome = catch_unwind(AssertUnwindSafe(|| solver.run(system, x0, options, &mut d)));
+        let (status, stats) = match outcome {
+            Ok(pair) => pair,
+            Err(payload) => (
+                Status::Failed {
+                    time: d.t_last,
+                    reason: format!(
+                        "internal panic in the solver or the system: {}",
+                        panic_message(payload.as_ref())
+                    ),
+                },
+                SolverStats::default(),
+            ),
+        };
+        report.samples = d.next;
+        report.status = status;
+        let rhs0 = report.stats.rhs_evals;
+        report.stats = stats;
+        report.stats.rhs_evals += rhs0;
+        return Ok(finish(report));
+    }
+
     let mut problem = OdeBuilder::<M>::new()
         .t0(t0)
         .h0(1.0)
@@ -134,20 +169,16 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
             },
             None,
         ),
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_string());
-            (
-                Status::Failed {
-                    time: d.t_last,
-                    reason: format!("internal panic in the solver or the system: {msg}"),
-                },
-                None,
-            )
-        }
+        Err(payload) => (
+            Status::Failed {
+                time: d.t_last,
+                reason: format!(
+                    "internal panic in the solver or the system: {}",
+                    panic_message(payload.as_ref())
+                ),
+            },
+            None,
+        ),
     };
     report.samples = d.next;
     report.status = status;
@@ -160,6 +191,64 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
 }
 
 type DiffsolStats = diffsol::ode_solver::OdeSolverStatistics;
+
+/// The text of a caught panic.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
+}
+
+/// The methods from the `differential-equations` crate.
+#[derive(Clone, Copy)]
+enum ExplicitPair {
+    Vern8,
+}
+
+impl ExplicitPair {
+    fn of(method: Method) -> Option<Self> {
+        match method {
+            Method::Vern8 => Some(Self::Vern8),
+            _ => None,
+        }
+    }
+
+    /// Configures the crate's solver from `options` and runs the step loop.
+    fn run<S: OdeSystem + ?Sized>(
+        self,
+        system: &S,
+        x0: &[f64],
+        options: &SolverOptions,
+        d: &mut Drive<'_, '_>,
+    ) -> (Status, SolverStats) {
+        let (t0, t_end) = (d.t_out[0], d.t_out[d.t_out.len() - 1]);
+        // h0 = 0 lets the crate estimate the first step (Hairer-Norsett-Wanner II.4)
+        let h0 = options.initial_step.map_or(0.0, |h| {
+            h.min(options.max_step.unwrap_or(f64::INFINITY))
+                .min(t_end - t0)
+        });
+        let h_max = options.max_step.unwrap_or(f64::INFINITY);
+        macro_rules! configure {
+            ($solver:expr) => {
+                $solver
+                    .rtol(options.rtol)
+                    .atol(options.atol)
+                    .h0(h0)
+                    .h_max(h_max)
+                    .max_steps(usize::MAX)
+            };
+        }
+        match self {
+            Self::Vern8 => {
+                let s =
+                    configure!(DeErk::<Ordinary, Adaptive, f64, Vec<f64>, 8, 13, 21>::rkv878e());
+                drive_erk(s, system, x0, d)
+            }
+        }
+    }
+}
 
 /// Creates the solver for `method` (with the first step from `first_step(diffsol_estimate)`)
 /// and runs the step loop.
@@ -202,6 +291,7 @@ fn dispatch<S: OdeSystem + ?Sized>(
             *state.as_mut().h = first_step(state.as_ref().h);
             go!(problem.explicit_rk_solver(state, tableau))
         }
+        Method::Vern8 => Err(format!("{method} is not a diffsol method")),
     }
 }
 

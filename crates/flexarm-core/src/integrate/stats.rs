@@ -30,7 +30,8 @@ pub struct SolverStats {
     pub jacobian_evals: usize,
     /// LU factorisations of the Newton matrix `I - c J` (0 for `rk`).
     pub lu_factorizations: usize,
-    /// Wall-clock time of the run (s), setup included.
+    /// Wall-clock time of the run (s), setup included (for `simulation.method = "auto"`,
+    /// the probe that chose the method too).
     pub wall_time_s: f64,
 }
 

@@ -16,6 +16,7 @@ pub use controller::{Controller, OpenLoop, Passive};
 pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::Sample;
 pub use simulate::{
-    auto_method, simulate, EnergyDrift, MethodChoice, SimError, SimOptions, SimResult,
+    auto_method, auto_method_probe, auto_probe_costs, simulate, EnergyDrift, MethodChoice,
+    SimError, SimOptions, SimResult, AUTO_CANDIDATES, AUTO_PROBE_STEPS,
 };
 pub use torque_table::{TableError, TorqueTable};

@@ -10,14 +10,16 @@ use super::initial::InitialState;
 use super::sample::Sample;
 use crate::control::ActuatorState;
 use crate::integrate::{
-    integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
+    fastest, integrate_with, probe, IntegrateError, Method, ProbeCosts, SolverOptions, SolverStats,
+    Status,
 };
 use crate::model::arm::ArmModel;
 
-/// A method by name, or `auto` (chosen from the model's stiffness, see [`auto_method`]).
+/// A method by name, or `auto` (chosen by a probe of the run's first steps, see
+/// [`auto_method_probe`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MethodChoice {
-    /// Pick from the stiffness.
+    /// Pick by probing the candidates on the run's first steps.
     Auto,
     /// This method.
     Fixed(Method),
@@ -30,7 +32,10 @@ impl FromStr for MethodChoice {
             return Ok(Self::Auto);
         }
         s.parse::<Method>().map(Self::Fixed).map_err(|_| {
-            format!("unknown method '{s}': allowed are auto, bdf, esdirk34, trbdf2, rk")
+            format!(
+                "unknown method '{s}': allowed are auto, {}",
+                Method::NAMES.join(", ")
+            )
         })
     }
 }
@@ -149,7 +154,7 @@ impl SimOptions {
     }
 }
 
-/// The `auto` rule: explicit Tsit45 when the fastest locked-joint mode does not limit
+/// The spectral rule `auto` falls back on when every probe fails: explicit Tsit45 when the fastest locked-joint mode does not limit
 /// its step, ESDIRK34 otherwise. An explicit step is stable for about `h < 3 / omega_max`;
 /// a fourth-order step that meets `rtol` on the joint motion (time scale about 1 s) is
 /// about `h_acc = rtol^(1/4)` s, and an implicit step costs about five explicit ones,
@@ -168,6 +173,58 @@ pub fn auto_method(model: &ArmModel, q0: &[f64], rtol: f64) -> Method {
     }
 }
 
+/// Accepted steps of the shorter probe run of each candidate (the longer one takes twice as many).
+pub const AUTO_PROBE_STEPS: usize = 150;
+
+/// The methods `auto` probes.
+pub const AUTO_CANDIDATES: [Method; 3] = [Method::Tsit45, Method::Bdf, Method::Esdirk34];
+
+/// The probe's work weights for a model with `n` coordinates (state dimension 2n), in
+/// right-hand-side evaluations. The exact Jacobian is 2n dual passes of the inverse dynamics
+/// (measured 8, 16 and 25 RHS for RR and TFTFEL with 1 and 3 modes per field); an LU of the
+/// 2n x 2n Newton matrix is `(2n)^3 / 3` flops against about 5000 per RHS. The integrators'
+/// own work per accepted step was measured on the fall (TFTFEL, 1 mode per field, rtol 1e-6)
+/// by fitting wall time = RHS + Jacobians + steps: diffsol's BDF 2.6 RHS, its ESDIRK34 7.7 RHS
+/// per step (Newton iterations of three implicit stages, with dynamically sized vectors), and
+/// no measurable extra for the explicit methods.
+pub fn auto_probe_costs(n: usize) -> ProbeCosts {
+    let m = 2.0 * n as f64;
+    ProbeCosts {
+        jacobian: 4.0 + m,
+        lu: m * m * m / 15_000.0,
+        step_bdf: 2.6,
+        step_sdirk: 7.7,
+        step_explicit: 0.0,
+    }
+}
+
+/// The `auto` choice for one run: every method of [`AUTO_CANDIDATES`] integrates the first
+/// [`AUTO_PROBE_STEPS`] and twice as many steps of the run itself (same system, tolerances
+/// and span), and the one with the most simulated time per unit of counted work wins (see
+/// [`crate::integrate::probe`]); deterministic. Falls back to [`auto_method`] if every probe
+/// fails. Returns the method and the probe's wall time (s).
+pub fn auto_method_probe<C: Controller + ?Sized>(
+    model: &ArmModel,
+    controller: &C,
+    init: &InitialState,
+    opts: &SimOptions,
+) -> (Method, f64) {
+    let start = std::time::Instant::now();
+    let system = ArmSystem::new(&model.dynamics, controller);
+    let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
+    let results = probe(
+        &system,
+        &AUTO_CANDIDATES,
+        &x0,
+        [0.0, opts.end_time],
+        &opts.solver,
+        AUTO_PROBE_STEPS,
+        &auto_probe_costs(model.dof()),
+    );
+    let fallback = auto_method(model, &init.q, opts.solver.rtol);
+    (fastest(&results, fallback), start.elapsed().as_secs_f64())
+}
+
 /// Simulates `model` driven by `controller` from `init`.
 pub fn simulate<C: Controller + ?Sized>(
     model: &ArmModel,
@@ -178,9 +235,9 @@ pub fn simulate<C: Controller + ?Sized>(
     opts.validate()?;
     let d = &model.dynamics;
     let n = d.dof();
-    let method = match opts.method {
-        MethodChoice::Fixed(m) => m,
-        MethodChoice::Auto => auto_method(model, &init.q, opts.solver.rtol),
+    let (method, probe_time) = match opts.method {
+        MethodChoice::Fixed(m) => (m, 0.0),
+        MethodChoice::Auto => auto_method_probe(model, controller, init, opts),
     };
     let system = ArmSystem::new(d, controller);
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
@@ -225,6 +282,8 @@ pub fn simulate<C: Controller + ?Sized>(
         observer,
     )
     .map_err(SimError::Integrate)?;
+    let mut stats = report.stats;
+    stats.wall_time_s += probe_time;
     let energy = energy_drift(&samples, max_kinetic);
     let status = match report.status {
         Status::Failed { time, reason } => match system.last_failure() {
@@ -242,7 +301,7 @@ pub fn simulate<C: Controller + ?Sized>(
         method,
         samples,
         states,
-        stats: report.stats,
+        stats,
         status,
         energy,
     })

@@ -130,7 +130,7 @@ pub fn sim_options(l: &Loaded) -> Result<SimOptions, CliError> {
             l,
             "simulation.method",
             format!("\"{}\"", s.method),
-            "allowed are auto, bdf, esdirk34, trbdf2, rk",
+            "allowed are auto, bdf, esdirk34, trbdf2, rk, vern8",
         )
     })?;
     let (t, dt) = (s.end_time, s.output_dt);

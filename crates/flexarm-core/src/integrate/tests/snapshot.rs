@@ -12,6 +12,7 @@ bdf: steps=119 rejected=3 (err=3 newton_fail=0) newton_iters=138 rhs=141 jac=3 l
 esdirk34: steps=136 rejected=2 (err=1 newton_fail=1) newton_iters=495 rhs=498 jac=3 lu=17
 trbdf2: steps=453 rejected=22 (err=22 newton_fail=0) newton_iters=1135 rhs=1138 jac=10 lu=55
 rk: steps=36 rejected=6 (err=6 newton_fail=0) newton_iters=0 rhs=255 jac=0 lu=0
+vern8: steps=10 rejected=0 (err=0 newton_fail=0) newton_iters=0 rhs=214 jac=0 lu=0
 ";
 
 #[test]

@@ -1,0 +1,138 @@
+//! Regenerates the benchmark table of `docs/integrators.md` (between the
+//! `integrator-table` markers): every case of `flexarm_core::benchmark::cases` with every
+//! method and with `auto`, against a tight reference run of the same case.
+//! `cargo run --release -p flexarm-core --example integrator_table [-- --quick] [--print]`
+//! (`--print` writes the table to stdout only).
+use std::fmt::Write as _;
+
+use flexarm_core::benchmark::cases::{cases, Case};
+use flexarm_core::integrate::{Method, SolverOptions};
+use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
+
+const BEGIN: &str = "<!-- integrator-table:begin -->";
+const END: &str = "<!-- integrator-table:end -->";
+const REPEATS: usize = 3;
+
+fn run(c: &Case, method: MethodChoice, solver: Option<SolverOptions>) -> SimResult {
+    let opts = SimOptions {
+        method,
+        solver: solver.unwrap_or_else(|| c.options.solver.clone()),
+        ..c.options.clone()
+    };
+    simulate(&c.model, c.controller.as_ref(), &c.init, &opts).expect("valid options")
+}
+
+/// The tight reference: Verner 8(7) at rtol 1e-12, or ESDIRK34 at rtol 1e-10 where the explicit
+/// method would need more than 2 million steps.
+fn reference(c: &Case) -> (SimResult, &'static str) {
+    let tight = |rtol: f64, atol: f64| SolverOptions {
+        max_steps: 2_000_000,
+        ..SolverOptions::with_tolerances(rtol, atol)
+    };
+    let r = run(
+        c,
+        MethodChoice::Fixed(Method::Vern8),
+        Some(tight(1e-12, 1e-14)),
+    );
+    if r.status.is_complete() {
+        return (r, "vern8 1e-12");
+    }
+    let r = run(
+        c,
+        MethodChoice::Fixed(Method::Esdirk34),
+        Some(tight(1e-10, 1e-12)),
+    );
+    (r, "esdirk34 1e-10")
+}
+
+fn joint_error(r: &SimResult, reference: &SimResult) -> f64 {
+    r.samples
+        .iter()
+        .zip(&reference.samples)
+        .fold(0.0_f64, |a, (s, t)| {
+            a.max((s.theta[0] - t.theta[0]).abs())
+                .max((s.theta[1] - t.theta[1]).abs())
+        })
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let print_only = args.iter().any(|a| a == "--print");
+    let mut table = String::new();
+    writeln!(
+        table,
+        "| case (rtol, atol) | method | wall time (ms) | steps | RHS | Jacobians | max joint error (rad) |\n|---|---|---|---|---|---|---|"
+    )
+    .unwrap();
+    for c in cases(quick) {
+        let (reference, ref_name) = reference(&c);
+        let mut rows = Vec::new();
+        let choices: Vec<MethodChoice> = Method::ALL
+            .iter()
+            .map(|&m| MethodChoice::Fixed(m))
+            .chain([MethodChoice::Auto])
+            .collect();
+        for choice in choices {
+            let mut walls = Vec::new();
+            let mut last = None;
+            for _ in 0..REPEATS {
+                let r = run(&c, choice, None);
+                walls.push(r.stats.wall_time_s);
+                let slow = r.stats.wall_time_s > 2.0;
+                last = Some(r);
+                if slow {
+                    break;
+                }
+            }
+            walls.sort_by(f64::total_cmp);
+            let r = last.unwrap();
+            let label = match choice {
+                MethodChoice::Auto => format!("auto -> {}", r.method),
+                MethodChoice::Fixed(m) => m.to_string(),
+            };
+            eprintln!("{} {label}: {}", c.name, r.stats.counts_line());
+            rows.push((label, walls[walls.len() / 2] * 1e3, r));
+        }
+        let best = rows
+            .iter()
+            .filter(|(l, _, r)| !l.starts_with("auto") && r.status.is_complete())
+            .map(|(_, w, _)| *w)
+            .fold(f64::INFINITY, f64::min);
+        for (label, wall, r) in &rows {
+            let s = &r.stats;
+            let (wall_txt, err_txt) = if r.status.is_complete() {
+                let w = if *wall == best && !label.starts_with("auto") {
+                    format!("**{wall:.1}**")
+                } else if label.starts_with("auto") {
+                    format!("{wall:.1} ({:.2} x fastest)", wall / best)
+                } else {
+                    format!("{wall:.1}")
+                };
+                (w, format!("{:.1e}", joint_error(r, &reference)))
+            } else {
+                ("failed".to_string(), "-".to_string())
+            };
+            writeln!(
+                table,
+                "| {} ({:.0e}, {:.0e}; ref. {ref_name}) | {label} | {wall_txt} | {} | {} | {} | {err_txt} |",
+                c.name, c.options.solver.rtol, c.options.solver.atol, s.steps, s.rhs_evals, s.jacobian_evals
+            )
+            .unwrap();
+        }
+    }
+    print!("{table}");
+    if print_only {
+        return;
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/integrators.md");
+    let doc = std::fs::read_to_string(path).expect("docs/integrators.md");
+    let (Some(a), Some(b)) = (doc.find(BEGIN), doc.find(END)) else {
+        panic!("docs/integrators.md has no {BEGIN} ... {END} markers");
+    };
+    let new = format!("{}{BEGIN}\n{table}{}", &doc[..a], &doc[b..]);
+    let tmp = format!("{path}.tmp");
+    std::fs::write(&tmp, new).expect("write");
+    std::fs::rename(&tmp, path).expect("rename");
+    eprintln!("table written to docs/integrators.md");
+}
