@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Which structural modes ring in the thesis's controlled move, centred against eccentric
 //! payloads: the states of a tight run are projected on the modes of the locked-joint
 //! linearization at the goal, and for each mode the RMS of its modal rate over the hold

@@ -109,7 +109,8 @@ where
                 stats.error_test_failures += 1;
                 // a non-finite stage (e.g. the RHS failed) gives a NaN error estimate, and the
                 // crate's controller a NaN step: shrink by 4 and retry, as after a bad estimate
-                if !(solver.h().abs() < h_try.abs()) {
+                let h_new = solver.h().abs();
+                if h_new.is_nan() || h_new >= h_try.abs() {
                     solver.set_h(0.25 * h_try);
                 }
                 let h = solver.h();
