@@ -57,6 +57,7 @@
 
 pub mod control;
 pub mod integrate;
+pub mod linear;
 pub mod metrics;
 pub mod model;
 pub mod modes;

@@ -29,6 +29,7 @@
 pub mod bang_bang;
 pub mod quintic;
 pub mod ramp;
+pub mod shaper;
 
 use std::fmt;
 use std::str::FromStr;
