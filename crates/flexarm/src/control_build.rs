@@ -1,13 +1,17 @@
 //! The one builder of controllers: from a scenario's `[control]` and `[trajectory]`
 //! sections to a [`Controller`], with what the summary reports of it.
 
-use flexarm_core::control::{Actuator, GainChoice, IjcGains, JointController, LawKind};
+use flexarm_core::control::{
+    Actuator, GainChoice, Hold, IjcGains, JointController, LawKind, ReferenceSource,
+};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::sim::{Controller, OpenLoop, Passive, TorqueTable};
+use flexarm_core::trajectory::shaper::ShapedMove;
 use flexarm_core::trajectory::{Move, Profile};
 
 use crate::error::CliError;
 use crate::scenario::{ControlSection, TrajectorySection};
+use crate::shaping::{self, ShaperReport};
 
 /// Controller kinds accepted by `control.kind`.
 pub const KINDS: &str = "ijc, ijc-gravity, nonlinear, computed-torque, ffc, open-loop, none";
@@ -16,8 +20,11 @@ pub const KINDS: &str = "ijc, ijc-gravity, nonlinear, computed-torque, ffc, open
 pub struct Built {
     /// The controller.
     pub controller: Box<dyn Controller>,
-    /// The reference move, when the controller tracks one.
+    /// The reference move, when the controller tracks one; with a shaper, its duration
+    /// is that of the shaped move (the base move's plus the shaper's).
     pub reference: Option<Move>,
+    /// The input shaper, when `trajectory.shaper` is not none.
+    pub shaper: Option<ShaperReport>,
     /// Sample period of a digital controller (s).
     pub sample_period: Option<f64>,
     /// Designed or given gains (kp, kv per joint), for the summary.
@@ -53,6 +60,19 @@ fn law(c: &ControlSection, n: usize, label: &str) -> Result<Option<LawKind>, Cli
     }))
 }
 
+/// The controller made digital at `rate` (Hz; 0 = continuous).
+fn digital<R: ReferenceSource>(
+    jc: JointController<R>,
+    rate: f64,
+    label: &str,
+) -> Result<JointController<R>, CliError> {
+    if rate == 0.0 {
+        return Ok(jc);
+    }
+    jc.with_sample_rate(rate)
+        .map_err(|e| CliError::input(format!("{label}: control.sample_rate = {rate}: {e}")))
+}
+
 /// Builds the controller of `c` tracking the move of `tr` on `model`; `table` is the
 /// torque table, if `control.torque_table` names one. Errors name `label` and the key.
 pub fn build(
@@ -77,6 +97,7 @@ pub fn build(
         return Ok(Built {
             controller,
             reference: None,
+            shaper: None,
             sample_period: None,
             gains: None,
         });
@@ -131,25 +152,50 @@ pub fn build(
     let rad = |a: [f64; 2]| a.map(f64::to_radians);
     let mv = Move::new(rad(tr.start_deg), rad(tr.goal_deg), tr.duration, profile)
         .map_err(|e| bad(e.to_string()))?;
-    let mut jc = JointController::new(model, kind, gains, actuator, mv)
-        .map_err(|e| bad(format!("control.kind = \"{}\": {e}", c.kind)))?;
-    if c.sample_rate != 0.0 {
-        let rate = c.sample_rate;
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(bad(format!(
-                "control.sample_rate = {rate}: must be finite and >= 0 (Hz; 0 = continuous)"
-            )));
-        }
-        jc = jc
-            .with_sample_rate(rate)
-            .map_err(|e| bad(format!("control.sample_rate = {rate}: {e}")))?;
+    let rate = c.sample_rate;
+    if rate != 0.0 && !(rate.is_finite() && rate > 0.0) {
+        return Err(bad(format!(
+            "control.sample_rate = {rate}: must be finite and >= 0 (Hz; 0 = continuous)"
+        )));
     }
-    let sample_period = jc.sample_period();
-    let gains = Some(jc.law().gains);
+    let make = |r: [f64; 2]| {
+        JointController::new(model, kind.clone(), gains, actuator, Hold(r))
+            .map(|c| Box::new(c) as Box<dyn Controller>)
+            .map_err(|e| e.to_string())
+    };
+    let shaped = shaping::design(tr, model, &make, label)?;
+    let law_err = |e| bad(format!("control.kind = \"{}\": {e}", c.kind));
+    let (controller, sample_period, gains, reference, shaper): (Box<dyn Controller>, _, _, _, _) =
+        match shaped {
+            None => {
+                let jc = digital(
+                    JointController::new(model, kind, gains, actuator, mv).map_err(law_err)?,
+                    rate,
+                    label,
+                )?;
+                let (p, g) = (jc.sample_period(), jc.law().gains);
+                (Box::new(jc), p, g, mv, None)
+            }
+            Some((seq, report)) => {
+                let sm = ShapedMove::new(mv, seq);
+                let jc = digital(
+                    JointController::new(model, kind, gains, actuator, sm).map_err(law_err)?,
+                    rate,
+                    label,
+                )?;
+                let (p, g) = (jc.sample_period(), jc.law().gains);
+                let effective = Move {
+                    duration: mv.duration + report.added_duration_s,
+                    ..mv
+                };
+                (Box::new(jc), p, g, effective, Some(report))
+            }
+        };
     Ok(Built {
-        controller: Box::new(jc),
-        reference: Some(mv),
+        controller,
+        reference: Some(reference),
+        shaper,
         sample_period,
-        gains,
+        gains: Some(gains),
     })
 }

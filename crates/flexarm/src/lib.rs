@@ -20,5 +20,6 @@ pub mod progress;
 pub mod run_cmd;
 pub mod run_summary;
 pub mod scenario;
+pub mod shaping;
 pub mod study;
 pub mod sweep;

@@ -126,6 +126,7 @@ fn summary(p: &Resolved, l: &Loaded, hash: &str, files: Vec<String>, r: &SimResu
                 goal_deg: deg(mv.goal),
                 duration_s: mv.duration,
             }),
+            shaper: p.control.shaper.clone(),
         },
         simulation: SimulationSummary {
             end_time_s: p.opts.end_time,

@@ -72,8 +72,13 @@ pub struct ControllerSummary {
     pub kv: Option<[f64; 2]>,
     /// Zero-order-hold sample period (s); null for a continuous controller.
     pub sample_period_s: Option<f64>,
-    /// The reference move; null without one.
+    /// The reference move; null without one. With a shaper its duration is the shaped
+    /// move's.
     pub reference: Option<MoveSummary>,
+    /// The input shaper (impulses, the modes it cancels, the added duration); absent
+    /// without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shaper: Option<crate::shaping::ShaperReport>,
 }
 
 /// A reference move.

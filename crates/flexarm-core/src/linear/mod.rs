@@ -40,7 +40,7 @@ mod build;
 pub mod eigen;
 pub mod response;
 
-pub use build::{closed_loop, equilibrium, locked, open_loop, Equilibrium};
+pub use build::{closed_loop, equilibrium, locked, open_loop, ControllerFactory, Equilibrium};
 pub use eigen::{lightly_damped, modes, Mode};
 pub use response::{frequency_response, log_grid, Response};
 

@@ -292,6 +292,26 @@ pub const KEYS: &[Key] = &[
         doc: "duration of the move (s, > 0)",
     },
     Key {
+        path: "trajectory.shaper",
+        doc: "input shaper convolved with the move: none, zv, zvd, zvdd or ei; the move lasts longer by the shaper's length",
+    },
+    Key {
+        path: "trajectory.shaper_modes",
+        doc: "the shaper cancels this many of the lowest lightly damped (damping ratio < 0.3) closed-loop modes at the goal pose, from the linear model (integer 1 to 6)",
+    },
+    Key {
+        path: "trajectory.shaper_frequency_hz",
+        doc: "design the shaper for this frequency instead (Hz, > 0); 0 = from the linear model",
+    },
+    Key {
+        path: "trajectory.shaper_damping",
+        doc: "damping ratio of trajectory.shaper_frequency_hz (>= 0, < 1)",
+    },
+    Key {
+        path: "trajectory.shaper_vibration",
+        doc: "tolerable vibration of the ei shaper at its design frequency (> 0, < 1, fraction of the unshaped)",
+    },
+    Key {
         path: "initial.flex",
         doc: "initial elastic state: static (equilibrium under gravity, joints held) or undeformed; released at rest",
     },

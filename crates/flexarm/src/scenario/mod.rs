@@ -99,6 +99,11 @@ impl Scenario {
                 start_deg: [15.0, 15.0],
                 goal_deg: [45.0, 45.0],
                 duration: 1.0,
+                shaper: "none".into(),
+                shaper_modes: 1,
+                shaper_frequency_hz: 0.0,
+                shaper_damping: 0.0,
+                shaper_vibration: 0.05,
             },
             initial: InitialSection {
                 flex: "static".into(),

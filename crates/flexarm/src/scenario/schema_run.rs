@@ -52,6 +52,19 @@ pub struct TrajectorySection {
     pub goal_deg: [f64; 2],
     /// `trajectory.duration`: duration of the move (s, > 0). Default 1.
     pub duration: f64,
+    /// `trajectory.shaper`: none, zv, zvd, zvdd or ei (input shaping). Default `none`.
+    pub shaper: String,
+    /// `trajectory.shaper_modes`: how many of the lowest lightly damped closed-loop modes
+    /// at the goal the shaper cancels (integer 1 to 6). Default 1.
+    pub shaper_modes: i64,
+    /// `trajectory.shaper_frequency_hz`: design frequency (Hz, > 0), or 0 to take the
+    /// modes from the linear model. Default 0.
+    pub shaper_frequency_hz: f64,
+    /// `trajectory.shaper_damping`: damping ratio of the given frequency (0 <= z < 1).
+    /// Default 0.
+    pub shaper_damping: f64,
+    /// `trajectory.shaper_vibration`: EI's tolerable vibration (0 < V < 1). Default 0.05.
+    pub shaper_vibration: f64,
 }
 
 /// `[initial]`: the state at t = 0 (the arm is released at rest).
