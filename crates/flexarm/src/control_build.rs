@@ -4,6 +4,7 @@
 use flexarm_core::control::{
     Actuator, GainChoice, Hold, IjcGains, JointController, LawKind, ReferenceSource,
 };
+use flexarm_core::linear::ControllerFactory;
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::sim::{Controller, OpenLoop, Passive, TorqueTable};
 use flexarm_core::trajectory::shaper::ShapedMove;
@@ -73,6 +74,66 @@ fn digital<R: ReferenceSource>(
         .map_err(|e| CliError::input(format!("{label}: control.sample_rate = {rate}: {e}")))
 }
 
+/// `control.actuator` and the gain choice (`control.gains`, `control.pole`, `control.kp`,
+/// `control.kv`), checked.
+fn drive_and_gains(c: &ControlSection, label: &str) -> Result<(Actuator, GainChoice), CliError> {
+    let bad = |m: String| CliError::input(format!("{label}: {m}"));
+    let actuator = match c.actuator.as_str() {
+        "servo" => Actuator::Servo,
+        "ideal" => Actuator::Ideal,
+        other => {
+            return Err(bad(format!(
+                "control.actuator = \"{other}\": allowed are servo, ideal"
+            )))
+        }
+    };
+    let gains = match c.gains.as_str() {
+        "given" => {
+            if c.kp.iter().chain(&c.kv).any(|x| !x.is_finite()) {
+                return Err(bad(format!(
+                    "control.kp = {:?}, control.kv = {:?}: gains must be finite numbers",
+                    c.kp, c.kv
+                )));
+            }
+            GainChoice::Given(IjcGains { kp: c.kp, kv: c.kv })
+        }
+        "pole" => {
+            if !(c.pole.is_finite() && c.pole > 0.0) {
+                return Err(bad(format!(
+                    "control.pole = {}: must be finite and > 0 (rad/s)",
+                    c.pole
+                )));
+            }
+            GainChoice::Pole(c.pole)
+        }
+        other => {
+            return Err(bad(format!(
+                "control.gains = \"{other}\": allowed are pole, given"
+            )))
+        }
+    };
+    Ok((actuator, gains))
+}
+
+/// The scenario's feedback law built to hold given reference angles (rad), for linear
+/// models; None for `open-loop` and `none`. The zero-order hold is left out (the linear
+/// models are continuous).
+pub fn holding<'a>(
+    c: &ControlSection,
+    model: &'a ArmModel,
+    label: &str,
+) -> Result<Option<Box<ControllerFactory<'a>>>, CliError> {
+    let Some(kind) = law(c, model.dof(), label)? else {
+        return Ok(None);
+    };
+    let (actuator, gains) = drive_and_gains(c, label)?;
+    Ok(Some(Box::new(move |r: [f64; 2]| {
+        JointController::new(model, kind.clone(), gains, actuator, Hold(r))
+            .map(|c| Box::new(c) as Box<dyn Controller>)
+            .map_err(|e| e.to_string())
+    })))
+}
+
 /// Builds the controller of `c` tracking the move of `tr` on `model`; `table` is the
 /// torque table, if `control.torque_table` names one. Errors name `label` and the key.
 pub fn build(
@@ -108,40 +169,7 @@ pub fn build(
             c.kind
         )));
     }
-    let actuator = match c.actuator.as_str() {
-        "servo" => Actuator::Servo,
-        "ideal" => Actuator::Ideal,
-        other => {
-            return Err(bad(format!(
-                "control.actuator = \"{other}\": allowed are servo, ideal"
-            )))
-        }
-    };
-    let gains = match c.gains.as_str() {
-        "given" => {
-            if c.kp.iter().chain(&c.kv).any(|x| !x.is_finite()) {
-                return Err(bad(format!(
-                    "control.kp = {:?}, control.kv = {:?}: gains must be finite numbers",
-                    c.kp, c.kv
-                )));
-            }
-            GainChoice::Given(IjcGains { kp: c.kp, kv: c.kv })
-        }
-        "pole" => {
-            if !(c.pole.is_finite() && c.pole > 0.0) {
-                return Err(bad(format!(
-                    "control.pole = {}: must be finite and > 0 (rad/s)",
-                    c.pole
-                )));
-            }
-            GainChoice::Pole(c.pole)
-        }
-        other => {
-            return Err(bad(format!(
-                "control.gains = \"{other}\": allowed are pole, given"
-            )))
-        }
-    };
+    let (actuator, gains) = drive_and_gains(c, label)?;
     let profile: Profile = tr.profile.parse().map_err(|_| {
         bad(format!(
             "trajectory.profile = \"{}\": allowed are {}",

@@ -10,6 +10,7 @@
 
 pub mod control_build;
 pub mod error;
+pub mod linear_cmd;
 pub mod metrics_report;
 pub mod modes_cmd;
 pub mod output;

@@ -97,6 +97,14 @@ failed (recorded in results.csv), 2 bad input."
 flexarm study thesis --quick   # reduced set, well under a minute"
     )]
     Study(study::StudyArgs),
+    /// The linear model about a static equilibrium: A, B, C, D named, with its modes.
+    #[command(
+        after_help = "Examples:\n  flexarm linearize --at goal --loop closed --out lin.json\n  \
+flexarm linearize --set model.kind=rr --at-deg 30,45 --inputs voltage\n\n\
+In Python: d = json.load(open('lin.json')); control.ss(d['a'], d['b'], d['c'], d['d']).\n\
+Exit codes: 0 success, 2 bad input, 1 linearization failure."
+    )]
+    Linearize(flexarm::linear_cmd::LinearizeArgs),
     /// Print the default scenario as commented TOML, a starting point for your own.
     #[command(after_help = "Example:\n  flexarm scenario > mine.toml && flexarm run mine.toml")]
     Scenario,
@@ -148,6 +156,7 @@ fn main() {
             modes(scenario.as_deref(), &all, *json)
         }
         Some(Command::Sweep(args)) => sweep::run(args),
+        Some(Command::Linearize(args)) => flexarm::linear_cmd::run(args),
         Some(Command::Study(args)) => study::run(args),
         Some(Command::Scenario) => {
             print!("{}", scenario::default_scenario_text());
