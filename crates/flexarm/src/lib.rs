@@ -13,6 +13,7 @@ pub mod error;
 pub mod linear_cmd;
 pub mod metrics_report;
 pub mod modes_cmd;
+pub mod modes_map;
 pub mod output;
 pub mod parquet_out;
 pub mod plot;

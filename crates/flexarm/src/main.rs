@@ -80,6 +80,23 @@ Keys and units: docs/scenarios.md. Exit codes: 0 success, 2 bad input, 1 simulat
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        /// Frequency map axis KEY=START:STOP:STEP or KEY=V1,V2 (theta1_deg, theta2_deg or a
+        /// scenario key such as payload.mass; at most two): CSV and plot into --out.
+        #[arg(long = "map", value_name = "KEY=SPEC")]
+        map: Vec<String>,
+        /// Loop of the map's modes: open, closed or locked.
+        #[arg(
+            long = "loop",
+            value_name = "open|closed|locked",
+            default_value = "locked"
+        )]
+        loop_kind: String,
+        /// How many modes the map lists per point.
+        #[arg(long = "map-modes", value_name = "N", default_value_t = 3)]
+        map_modes: usize,
+        /// Output folder of the map.
+        #[arg(long, value_name = "DIR", default_value = "flexarm-out/modes-map")]
+        out: PathBuf,
     },
     /// Run a scenario at every point of a grid of key values (in parallel); write results.csv
     /// and one plot per metric. Rerunning the same command resumes.
@@ -150,10 +167,25 @@ fn main() {
             sets,
             preset,
             json,
+            map,
+            loop_kind,
+            map_modes,
+            out,
         }) => {
             let mut all: Vec<String> = preset.iter().map(|p| format!("preset={p:?}")).collect();
             all.extend(sets.iter().cloned());
-            modes(scenario.as_deref(), &all, *json)
+            if map.is_empty() {
+                modes(scenario.as_deref(), &all, *json)
+            } else {
+                flexarm::modes_map::run(&flexarm::modes_map::MapRequest {
+                    file: scenario.as_deref(),
+                    sets: &all,
+                    maps: map,
+                    loop_kind,
+                    modes: *map_modes,
+                    out: out.clone(),
+                })
+            }
         }
         Some(Command::Sweep(args)) => sweep::run(args),
         Some(Command::Linearize(args)) => flexarm::linear_cmd::run(args),
