@@ -86,6 +86,7 @@
 pub mod benchmark;
 pub mod control;
 pub mod integrate;
+pub mod linear;
 pub mod metrics;
 pub mod model;
 pub mod modes;

@@ -29,9 +29,11 @@
 pub mod control_build;
 pub mod culprit;
 pub mod error;
+pub mod linear_cmd;
 pub mod metrics_report;
 pub mod modes_cmd;
 pub mod out_dir;
+pub mod modes_map;
 pub mod output;
 pub mod parquet_out;
 pub mod plot;
@@ -46,5 +48,6 @@ pub mod run_summary;
 pub mod scenario;
 pub mod show;
 pub mod signals;
+pub mod shaping;
 pub mod study;
 pub mod sweep;

@@ -30,6 +30,7 @@ pub mod bang_bang;
 pub mod quintic;
 pub mod ramp;
 pub mod source;
+pub mod shaper;
 
 use std::fmt;
 use std::str::FromStr;
