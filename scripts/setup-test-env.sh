@@ -5,3 +5,30 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v cargo >/dev/null || { echo "cargo not found: install the Rust toolchain" >&2; exit 1; }
 cargo --version
+
+# Python: a virtual environment in .venv with the pinned test requirements and the
+# flexarm package built from crates/flexarm-py (by maturin, into target/wheels). Each step
+# is skipped when what it would install is already there (stamps in .venv).
+PYTHON=${PYTHON:-python3}
+"$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+  || { echo "$PYTHON is older than 3.11: set PYTHON=python3.11 (or newer)" >&2; exit 1; }
+[ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
+req=scripts/python-requirements.txt
+req_sum=$(sha256sum "$req" | cut -d' ' -f1)
+if [ "$(cat .venv/.requirements.sha256 2>/dev/null)" != "$req_sum" ]; then
+  .venv/bin/python -m pip install --quiet --upgrade pip
+  .venv/bin/python -m pip install --quiet -r "$req"
+  echo "$req_sum" > .venv/.requirements.sha256
+fi
+pkg_sum=$(find Cargo.toml Cargo.lock crates/flexarm-py crates/flexarm/src crates/flexarm/Cargo.toml \
+  crates/flexarm-core/src crates/flexarm-core/Cargo.toml -type f -not -path '*/__pycache__/*' \
+  -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
+if [ "$(cat .venv/.flexarm-package.sha256 2>/dev/null)" != "$pkg_sum" ] \
+  || ! .venv/bin/python -c 'import flexarm' 2>/dev/null; then
+  rm -rf target/wheels
+  .venv/bin/maturin build --release --quiet --manifest-path crates/flexarm-py/Cargo.toml \
+    --interpreter .venv/bin/python --out target/wheels
+  .venv/bin/python -m pip install --quiet --no-deps --force-reinstall target/wheels/flexarm-*.whl
+  echo "$pkg_sum" > .venv/.flexarm-package.sha256
+fi
+.venv/bin/python -c 'import flexarm; print("flexarm (Python)", flexarm.__version__)'

@@ -9,6 +9,7 @@
 //! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
 
 pub mod control_build;
+pub mod embed;
 pub mod error;
 pub mod metrics_report;
 pub mod modes_cmd;

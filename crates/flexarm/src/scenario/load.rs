@@ -47,10 +47,30 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, CliError> {
         Some(f) => {
             let text = std::fs::read_to_string(f)
                 .map_err(|e| bad(&label, format!("cannot read the scenario file: {e}")))?;
-            toml::from_str(&text)
-                .map_err(|e| bad(&label, format!("malformed TOML: {}", e.to_string().trim())))?
+            parse_text(&text, &label)?
         }
     };
+    let dir = file
+        .and_then(Path::parent)
+        .filter(|d| !d.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    load_table(&user, label, &dir, sets)
+}
+
+/// Parses scenario text (TOML) into a table; `label` names the source in the error.
+pub fn parse_text(text: &str, label: &str) -> Result<Table, CliError> {
+    toml::from_str(text)
+        .map_err(|e| bad(label, format!("malformed TOML: {}", e.to_string().trim())))
+}
+
+/// [`load`] of a scenario already read as a table `user` (the keys of a scenario file):
+/// `label` names it in errors, a relative `control.torque_table` is taken from `dir`.
+pub fn load_table(
+    user: &Table,
+    label: String,
+    dir: &Path,
+    sets: &[String],
+) -> Result<Loaded, CliError> {
     let mut overlays = Vec::with_capacity(sets.len());
     let mut set_keys = Vec::with_capacity(sets.len());
     for s in sets {
@@ -65,7 +85,7 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, CliError> {
             Some(v) => Err(bad(who, format!("preset = {v}: must be a string"))),
         }
     };
-    let mut preset = preset_of(&user, &label)?.unwrap_or_else(|| "thesis".into());
+    let mut preset = preset_of(user, &label)?.unwrap_or_else(|| "thesis".into());
     for (s, t) in &overlays {
         if let Some(p) = preset_of(t, &format!("--set {s}"))? {
             preset = p;
@@ -85,7 +105,7 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, CliError> {
     if let Some(Value::Table(init)) = table.get_mut("initial") {
         init.remove("joints_deg");
     }
-    merge(&mut table, &user, "").map_err(|e| bad(&label, e))?;
+    merge(&mut table, user, "").map_err(|e| bad(&label, e))?;
     for (s, t) in &overlays {
         merge(&mut table, t, "").map_err(|e| bad(&format!("--set {s}"), e))?;
     }
@@ -101,10 +121,6 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, CliError> {
     let tt = &mut scenario.control.torque_table;
     if !tt.is_empty() {
         let p = PathBuf::from(&*tt);
-        let dir = file
-            .and_then(Path::parent)
-            .filter(|d| !d.as_os_str().is_empty())
-            .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
         let joined = if p.is_relative() && !set_keys.iter().any(|k| k == "control.torque_table") {
             dir.join(p)
         } else {

@@ -19,9 +19,10 @@ use rayon::prelude::*;
 use super::columns;
 use super::grid::Point;
 use super::store::Results;
+use crate::error::CliError;
 use crate::progress::runs_bar;
 use crate::run_cmd::prepare;
-use crate::scenario;
+use crate::scenario::{self, Loaded};
 
 /// What the runs of one invocation did.
 #[derive(Debug, Default)]
@@ -44,24 +45,33 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 
 /// Simulates one point and returns its row and whether it completed.
 pub fn run_point(file: Option<&Path>, p: &Point) -> (Vec<String>, bool) {
+    run_loaded(|| scenario::load(file, &p.sets), &p.values)
+}
+
+/// Simulates the scenario `load` gives and returns the row of the point with key values
+/// `values` and whether it completed (a failure or panic gives a `failed` row).
+pub fn run_loaded(
+    load: impl FnOnce() -> Result<Loaded, CliError>,
+    values: &[String],
+) -> (Vec<String>, bool) {
     let mut hash = String::new();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let prepared = prepare(scenario::load(file, &p.sets)?)?;
+        let prepared = prepare(load()?)?;
         hash = prepared.hash.clone();
         prepared.simulate(true)
     }));
     match outcome {
         Ok(Ok(o)) => match serde_json::to_value(&o.summary) {
-            Ok(v) => (columns::row(&p.values, &v), o.summary.status == "complete"),
+            Ok(v) => (columns::row(values, &v), o.summary.status == "complete"),
             Err(e) => (
-                columns::error_row(&p.values, &hash, &format!("summary: {e}")),
+                columns::error_row(values, &hash, &format!("summary: {e}")),
                 false,
             ),
         },
-        Ok(Err(e)) => (columns::error_row(&p.values, &hash, &e.message), false),
+        Ok(Err(e)) => (columns::error_row(values, &hash, &e.message), false),
         Err(panic) => {
             let why = format!("the simulator panicked: {}", panic_text(panic.as_ref()));
-            (columns::error_row(&p.values, &hash, &why), false)
+            (columns::error_row(values, &hash, &why), false)
         }
     }
 }

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use super::spec::Vary;
 use crate::error::CliError;
 use crate::run_cmd::prepare;
-use crate::scenario::{self, KEYS};
+use crate::scenario::{self, Loaded, KEYS};
 
 /// Most points a sweep may have.
 pub const MAX_POINTS: usize = 100_000;
@@ -208,12 +208,12 @@ impl Grid {
 /// Loads and checks point `p`; an error names the swept value that is not allowed.
 fn check_point(
     grid: &Grid,
-    file: Option<&Path>,
+    load: &Loader,
     p: &Point,
     base: (&str, Option<&str>),
 ) -> Result<(), CliError> {
     let (label, base_error) = base;
-    let e = match scenario::load(file, &p.sets).and_then(prepare) {
+    let e = match load(&p.sets).and_then(prepare) {
         Ok(_) => return Ok(()),
         Err(e) => e,
     };
@@ -267,10 +267,24 @@ pub fn check_points(
     sets: &[String],
     base: (&str, Option<&str>),
 ) -> Result<(), CliError> {
+    check_points_with(grid, &|s: &[String]| scenario::load(file, s), sets, base)
+}
+
+/// Loads a scenario with a point's `--set` list applied.
+pub type Loader<'a> = dyn Fn(&[String]) -> Result<Loaded, CliError> + Sync + 'a;
+
+/// [`check_points`] with each point's scenario loaded by `load` (given the point's `--set`
+/// list) instead of from a file.
+pub fn check_points_with(
+    grid: &Grid,
+    load: &Loader,
+    sets: &[String],
+    base: (&str, Option<&str>),
+) -> Result<(), CliError> {
     let errors: Vec<(usize, CliError)> = (0..grid.len())
         .into_par_iter()
         .filter_map(|i| {
-            check_point(grid, file, &grid.point(i, sets), base)
+            check_point(grid, load, &grid.point(i, sets), base)
                 .err()
                 .map(|e| (i, e))
         })

@@ -17,6 +17,7 @@ mod csv;
 mod execute;
 mod grid;
 mod identity;
+pub mod memory;
 mod plots;
 mod spec;
 mod store;
@@ -65,7 +66,7 @@ pub struct SweepArgs {
 }
 
 /// `--jobs`, checked; default: the available cores.
-fn jobs(arg: Option<usize>) -> Result<usize, CliError> {
+pub fn jobs(arg: Option<usize>) -> Result<usize, CliError> {
     match arg {
         None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
         Some(n) if (1..=MAX_JOBS).contains(&n) => Ok(n),
