@@ -1,10 +1,17 @@
 """Type stubs of the extension module ``flexarm._native`` (built from crates/flexarm-py)."""
 
 import os
-from typing import Any, Mapping
+from typing import Any, Mapping, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Self
+
+__all__ = [
+    "__version__", "ScenarioError", "SimulationError", "COLUMNS", "UNITS", "RunData",
+    "SweepPlan", "Arm", "run", "default_scenario", "modes_json", "sweep_plan",
+    "sweep_run_all", "sweep_run_point", "csv_text", "_panic_for_test",
+]
 
 __version__: str
 COLUMNS: list[str]
@@ -18,6 +25,7 @@ class SimulationError(RuntimeError):
 
     run: Any
 
+@final
 class RunData:
     @property
     def columns(self) -> list[str]: ...
@@ -35,6 +43,7 @@ class RunData:
     def failure(self) -> str | None: ...
     def save(self, out: str | os.PathLike[str]) -> str: ...
 
+@final
 class SweepPlan:
     @property
     def header(self) -> list[str]: ...
@@ -56,6 +65,7 @@ def sweep_run_point(text: str, values: list[str]) -> list[str]: ...
 def csv_text(header: list[str], rows: list[list[str]]) -> str: ...
 def _panic_for_test(message: str) -> None: ...
 
+@final
 class Arm:
     """The dynamics of a scenario's arm model, ``M(q) qddot + h(q, qdot) = [tau, 0, ...]``.
 
@@ -63,7 +73,7 @@ class Arm:
     torques (N m). Everything is the library's exact model (derivatives by AD).
     """
 
-    def __init__(self, scenario: _Source = None, *, set: _Sets = None) -> None: ...
+    def __new__(cls, scenario: _Source = None, *, set: _Sets = None) -> Self: ...
     @property
     def dof(self) -> int:
         """Number of generalized coordinates."""

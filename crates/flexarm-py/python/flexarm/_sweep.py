@@ -56,4 +56,6 @@ def read_results(path: str | os.PathLike[str] | io.StringIO) -> pandas.DataFrame
     float exactly as written (``float_precision="round_trip"``), empty cells NaN."""
     import pandas as pd
 
+    if int(pd.__version__.split(".")[0]) >= 3:
+        return pd.read_csv(path)  # round-trip float parsing is the default from pandas 3
     return pd.read_csv(path, float_precision="round_trip")
