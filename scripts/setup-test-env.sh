@@ -20,9 +20,14 @@ if [ "$(cat .venv/.requirements.sha256 2>/dev/null)" != "$req_sum" ]; then
   .venv/bin/python -m pip install --quiet -r "$req"
   echo "$req_sum" > .venv/.requirements.sha256
 fi
-pkg_sum=$(find Cargo.toml Cargo.lock crates/flexarm-py crates/flexarm/src crates/flexarm/Cargo.toml \
-  crates/flexarm-core/src crates/flexarm-core/Cargo.toml -type f -not -path '*/__pycache__/*' \
-  -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
+pkg_inputs=()
+for p in Cargo.toml Cargo.lock crates/flexarm-py/Cargo.toml crates/flexarm-py/pyproject.toml \
+  crates/flexarm-py/src crates/flexarm-py/python crates/flexarm/Cargo.toml crates/flexarm/src \
+  crates/flexarm/assets crates/flexarm-core/Cargo.toml crates/flexarm-core/src; do
+  if [ -e "$p" ]; then pkg_inputs+=("$p"); fi
+done
+pkg_sum=$(find "${pkg_inputs[@]}" -type f -not -path '*/__pycache__/*' -print0 | sort -z \
+  | xargs -0 sha256sum | sha256sum | cut -d' ' -f1)
 if [ "$(cat .venv/.flexarm-package.sha256 2>/dev/null)" != "$pkg_sum" ] \
   || ! .venv/bin/python -c 'import flexarm' 2>/dev/null; then
   rm -rf target/wheels

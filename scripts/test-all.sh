@@ -12,7 +12,7 @@ cargo test --workspace --release
 # command line just built (target/release/flexarm). Exit code 5 means pytest found no
 # test: that is a failure here, not a pass.
 status=0
-.venv/bin/python -m pytest -q crates/flexarm-py/tests || status=$?
+.venv/bin/python -m pytest -q -p no:cacheprovider crates/flexarm-py/tests || status=$?
 if [ "$status" -eq 5 ]; then
   echo "pytest collected no tests in crates/flexarm-py/tests" >&2
   exit 1

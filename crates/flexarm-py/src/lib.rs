@@ -17,6 +17,9 @@ use pyo3::types::{PyDict, PyList};
 use bridge::Matrix;
 use errors::{detached, guard, to_py, ScenarioError, SimulationError};
 
+/// A float64 matrix handed to Python.
+type Array<'py> = Bound<'py, PyArray2<f64>>;
+
 fn matrix<'py>(py: Python<'py>, (r, c, v): Matrix) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let a = Array2::from_shape_vec((r, c), v)
         .map_err(|e| SimulationError::new_err(format!("matrix shape: {e}")))?;
@@ -330,7 +333,7 @@ impl Arm {
         q: Vec<f64>,
         qd: Option<Vec<f64>>,
         tau: Option<Vec<f64>>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<(Array<'py>, Array<'py>)> {
         let q = self.vec("q", q)?;
         let qd = self.vec("qd", qd.unwrap_or_else(|| vec![0.0; self.0.dof()]))?;
         let tau = self.tau(tau)?;

@@ -15,10 +15,13 @@ def mypy(*args: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_mypy_strict_on_the_package() -> None:
-    done = mypy("mypy", "--strict", "--no-incremental", "crates/flexarm-py/python/flexarm")
+    done = mypy(
+        "mypy", "--strict", "--no-incremental", "--cache-dir", "/dev/null",
+        "crates/flexarm-py/python/flexarm",
+    )
     assert done.returncode == 0, done.stdout + done.stderr
 
 
 def test_stubtest_on_the_native_module() -> None:
-    done = mypy("mypy.stubtest", "flexarm._native")
+    done = mypy("mypy.stubtest", "--mypy-config-file", "/dev/null", "flexarm._native")
     assert done.returncode == 0, done.stdout + done.stderr
