@@ -28,6 +28,7 @@
 
 pub mod control_build;
 pub mod culprit;
+pub mod embed;
 pub mod error;
 pub mod linear_cmd;
 pub mod metrics_report;
