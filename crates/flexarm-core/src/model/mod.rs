@@ -10,5 +10,6 @@ pub mod linearize;
 pub mod mass_bias;
 pub mod observe;
 pub mod scalar;
+pub mod section;
 pub mod spec;
 pub mod tip_body;
