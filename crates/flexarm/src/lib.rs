@@ -6,8 +6,10 @@
 //! * [`run_cmd`] simulates one ([`run_cmd::prepare`], [`run_cmd::Prepared::simulate`])
 //!   and writes a run folder ([`run_cmd::run`]);
 //! * [`sweep`] and [`study`] compose those in-memory runs;
-//! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
+//! * [`plot`] draws every figure; [`animation`] and [`viewer`] show the arm moving
+//!   (`plots/arm.gif`, `view.html`); [`modes_cmd`] reports mode shapes and frequencies.
 
+pub mod animation;
 pub mod control_build;
 pub mod error;
 pub mod metrics_report;
@@ -22,3 +24,5 @@ pub mod run_summary;
 pub mod scenario;
 pub mod study;
 pub mod sweep;
+pub mod viewer;
+pub mod visuals;

@@ -27,7 +27,7 @@ use plotters::style::{register_font, FontStyle};
 const MAX_MARKED_POINTS: usize = 60;
 
 /// Font family name under which DejaVu Sans is registered.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Line colours, cycled by [`Series::color`].
 const COLORS: [RGBColor; 10] = [
@@ -158,7 +158,7 @@ fn err(e: impl fmt::Display) -> PlotError {
     PlotError(e.to_string())
 }
 
-fn ensure_font() {
+pub(crate) fn ensure_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // DejaVu Sans is a valid TrueType font: registration cannot fail.
@@ -326,13 +326,33 @@ where
         let color = COLORS[s.color % COLORS.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().filter(keep).copied().collect();
         let line = color.stroke_width(3);
-        let anno = if s.dashed {
-            ctx.draw_series(DashedLineSeries::new(pts.clone(), 12, 6, line))
-                .map_err(err)?
-        } else {
-            ctx.draw_series(LineSeries::new(pts.clone(), line))
-                .map_err(err)?
+        // Lines are drawn in pixels: thinned to points at least 3 pixels apart (plotters
+        // draws each segment of a thick line with its own corners, so sub-pixel segments
+        // of a densely sampled series came out as crosses and fuzz), dashes laid out
+        // along the drawn length (plotters' dashed series restarts its pattern at every
+        // data point).
+        let spec = ctx.as_coord_spec();
+        let pixels: Vec<(i32, i32)> = pts.iter().map(|p| spec.translate(p)).collect();
+        let pixels = thin(&pixels, 3.0);
+        let area = ctx.plotting_area().strip_coord_spec();
+        let base = area.get_base_pixel();
+        let rel = |d: &[(i32, i32)]| {
+            d.iter()
+                .map(|&(x, y)| (x - base.0, y - base.1))
+                .collect::<Vec<_>>()
         };
+        if s.dashed {
+            for dash in dashes(&pixels, 14.0, 8.0) {
+                area.draw(&PathElement::new(rel(&dash), line))
+                    .map_err(err)?;
+            }
+        } else if pixels.len() > 1 {
+            area.draw(&PathElement::new(rel(&pixels), line))
+                .map_err(err)?;
+        }
+        let anno = ctx
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(err)?;
         let gap = color.mix(if s.dashed { 0.0 } else { 1.0 }).stroke_width(3);
         anno.label(&s.label).legend(move |(x, y)| {
             let seg = |a: i32, b: i32, st: ShapeStyle| PathElement::new(vec![(a, 0), (b, 0)], st);
@@ -358,6 +378,79 @@ where
         .border_style(BLACK)
         .draw()
         .map_err(err)
+}
+
+/// The points of the polyline `pts` (pixels) at least `min` pixels from the previous
+/// point kept; the last point is always kept.
+fn thin(pts: &[(i32, i32)], min: f64) -> Vec<(i32, i32)> {
+    let mut out: Vec<(i32, i32)> = Vec::with_capacity(pts.len());
+    for (i, &p) in pts.iter().enumerate() {
+        let far = out.last().is_none_or(|&q: &(i32, i32)| {
+            ((((p.0 - q.0).pow(2) + (p.1 - q.1).pow(2)) as f64).sqrt()) >= min
+        });
+        if far || i + 1 == pts.len() {
+            if out.last() != Some(&p) {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+/// Splits the polyline `pts` (pixels) into dashes `on` pixels long separated by gaps of
+/// `off` pixels, measured along the line, so the pattern does not depend on how densely
+/// the line is sampled.
+fn dashes(pts: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut out: Vec<Vec<(i32, i32)>> = Vec::new();
+    let mut cur: Vec<(i32, i32)> = Vec::new();
+    // Position within the current on + off period (pixels).
+    let mut phase = 0.0;
+    let lerp = |a: (i32, i32), b: (i32, i32), u: f64| {
+        (
+            (a.0 as f64 + u * (b.0 - a.0) as f64).round() as i32,
+            (a.1 as f64 + u * (b.1 - a.1) as f64).round() as i32,
+        )
+    };
+    if let Some(&p) = pts.first() {
+        cur.push(p);
+    }
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (((b.0 - a.0).pow(2) + (b.1 - a.1).pow(2)) as f64).sqrt();
+        let mut at = 0.0;
+        while at < len {
+            let drawing = phase < on;
+            let left = if drawing {
+                on - phase
+            } else {
+                on + off - phase
+            };
+            let step = left.min(len - at);
+            at += step;
+            phase += step;
+            let p = lerp(a, b, if len > 0.0 { at / len } else { 1.0 });
+            if drawing {
+                cur.push(p);
+            }
+            if phase >= on + off {
+                phase = 0.0;
+                cur.push(p);
+            } else if drawing && phase >= on && cur.len() > 1 {
+                out.push(std::mem::take(&mut cur));
+            }
+        }
+        if len == 0.0 && phase < on {
+            cur.push(b);
+        }
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out.retain(|d| d.len() > 1);
+    for d in &mut out {
+        d.dedup();
+    }
+    out
 }
 
 /// The corner for the legend: the one whose box (35 % of each axis) covers the fewest
@@ -448,6 +541,32 @@ mod tests {
             legend_corner(&chart(vec![])),
             SeriesLabelPosition::UpperLeft
         ));
+    }
+
+    #[test]
+    fn thinning_keeps_points_three_pixels_apart_and_the_ends() {
+        let dense: Vec<(i32, i32)> = (0..=10).map(|x| (x, 0)).collect();
+        assert_eq!(
+            thin(&dense, 3.0),
+            vec![(0, 0), (3, 0), (6, 0), (9, 0), (10, 0)]
+        );
+        assert_eq!(thin(&[(1, 1), (1, 1)], 3.0), vec![(1, 1)]);
+    }
+
+    #[test]
+    fn dashes_follow_the_length_not_the_samples() {
+        // A straight line of 100 pixels sampled every pixel: 14 on, 8 off.
+        let dense: Vec<(i32, i32)> = (0..=100).map(|x| (x, 5)).collect();
+        let sparse = vec![(0, 5), (100, 5)];
+        let (a, b) = (dashes(&dense, 14.0, 8.0), dashes(&sparse, 14.0, 8.0));
+        let ends = |d: &Vec<Vec<(i32, i32)>>| -> Vec<(i32, i32)> {
+            d.iter().map(|s| (s[0].0, s[s.len() - 1].0)).collect()
+        };
+        assert_eq!(ends(&a), ends(&b));
+        assert_eq!(
+            ends(&a),
+            vec![(0, 14), (22, 36), (44, 58), (66, 80), (88, 100)]
+        );
     }
 
     #[test]

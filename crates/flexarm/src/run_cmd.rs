@@ -288,6 +288,7 @@ fn output_files(l: &Loaded) -> Vec<String> {
             files.extend(PLOTS.iter().map(|s| s.replace(".png", ".svg")));
         }
     }
+    files.extend(crate::visuals::files(&l.scenario.outputs));
     files
 }
 
@@ -357,6 +358,7 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
     if l.scenario.outputs.plots {
         write_plots(folder.staging(), &result.samples, l.scenario.outputs.svg)?;
     }
+    crate::visuals::write_run_visuals(folder.staging(), &o)?;
     let out = folder.target().to_path_buf();
     folder.commit()?;
     if !req.quiet {

@@ -43,11 +43,23 @@ fn default_job_writes_both_files() {
     let d = dir.path().join("flexarm-out/default");
     assert_eq!(
         entries(&d),
-        ["plots", "scenario.toml", "summary.json", "timeseries.csv"]
+        [
+            "plots",
+            "scenario.toml",
+            "summary.json",
+            "timeseries.csv",
+            "view.html"
+        ]
     );
     assert_eq!(
         entries(&d.join("plots")),
-        ["drives.png", "end_effector.png", "joints.png", "tips.png"]
+        [
+            "arm.gif",
+            "drives.png",
+            "end_effector.png",
+            "joints.png",
+            "tips.png"
+        ]
     );
     assert_eq!(entries(&dir.path().join("flexarm-out")), ["default"]);
     let csv = fs::read_to_string(d.join("timeseries.csv")).unwrap();

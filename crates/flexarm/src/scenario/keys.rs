@@ -339,6 +339,14 @@ pub const KEYS: &[Key] = &[
         path: "outputs.svg",
         doc: "also write each plot as plots/*.svg (true or false)",
     },
+    Key {
+        path: "outputs.animation",
+        doc: "write plots/arm.gif, the arm moving (true or false; real time up to 20 s simulated, faster beyond)",
+    },
+    Key {
+        path: "outputs.viewer",
+        doc: "write view.html, the interactive 3-D viewer with time plots (true or false)",
+    },
 ];
 
 /// The documentation of `path`, if it is a key.

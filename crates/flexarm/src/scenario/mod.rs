@@ -117,6 +117,8 @@ impl Scenario {
                 format: "csv".into(),
                 plots: true,
                 svg: false,
+                animation: true,
+                viewer: true,
             },
         })
     }

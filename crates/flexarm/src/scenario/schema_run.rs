@@ -96,4 +96,10 @@ pub struct OutputsSection {
     pub plots: bool,
     /// `outputs.svg`: also write each plot as `plots/*.svg` (needs `outputs.plots`). Default false.
     pub svg: bool,
+    /// `outputs.animation`: write `plots/arm.gif`, the arm moving (real time for runs up
+    /// to 20 s simulated, faster beyond). Default true.
+    pub animation: bool,
+    /// `outputs.viewer`: write `view.html`, the interactive 3-D viewer with time plots.
+    /// Default true.
+    pub viewer: bool,
 }

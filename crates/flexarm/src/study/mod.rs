@@ -11,6 +11,7 @@
 //! are collected in a fixed order whatever the number of threads.
 
 pub mod figures;
+pub mod html;
 pub mod markdown;
 pub mod runner;
 pub mod thesis;

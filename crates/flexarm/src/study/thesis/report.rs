@@ -231,6 +231,10 @@ pub fn write(
     let figures = w.figs.files().len();
     let p = dir.join(REPORT);
     std::fs::write(&p, w.md.as_str()).map_err(io(&p))?;
+    // report.html embeds the viewer of the heaviest eccentric payload's run.
+    let heavy = plan.masses.iter().copied().fold(0.0, f64::max);
+    let showcase = super::cases::case(plan, super::cases::Arm::Eccentric, heavy);
+    crate::study::html::write(dir, "flexarm study thesis", w.md.as_str(), &showcase, "4. ")?;
     let summary = StudySummary {
         flexarm_version: env!("CARGO_PKG_VERSION"),
         study: "thesis",

@@ -1,0 +1,187 @@
+//! `plots/arm.gif`: the frames of a [`Scene`] drawn in parallel (rayon), mapped onto a
+//! fixed 256-colour palette (a 6 x 6 x 6 colour cube and 40 greys, which holds every
+//! colour [`super::render`] draws) and encoded by the `gif` crate. Each frame after the
+//! first stores only the rectangle that changed, which keeps the file small.
+
+use std::borrow::Cow;
+use std::io::Write;
+
+use gif::{DisposalMethod, Encoder, Frame as GifFrame, Repeat};
+use plotters::prelude::*;
+use rayon::prelude::*;
+
+use super::camera::Camera;
+use super::render::{draw_err, draw_frame};
+use super::scene::Scene;
+
+/// Image size of the animation (pixels).
+pub const SIZE: (u32, u32) = (640, 480);
+
+/// Playback rate of the GIF (frames per second of playback).
+pub const GIF_FPS: f64 = 25.0;
+
+/// Longest simulated time played at real time (s); longer runs play faster.
+pub const REAL_TIME_LIMIT: f64 = 20.0;
+
+const GREYS: usize = 40;
+
+/// The palette: index `36 r + 6 g + b` is the cube colour (51 r, 51 g, 51 b), indices
+/// 216 to 255 are greys from black to white.
+pub fn palette() -> Vec<u8> {
+    let mut p = Vec::with_capacity(768);
+    for r in 0..6u8 {
+        for g in 0..6u8 {
+            for b in 0..6u8 {
+                p.extend([51 * r, 51 * g, 51 * b]);
+            }
+        }
+    }
+    for k in 0..GREYS {
+        let v = (k * 255 / (GREYS - 1)) as u8;
+        p.extend([v, v, v]);
+    }
+    p
+}
+
+/// Palette index nearest to an RGB colour (cube for colours, grey ramp for greys).
+pub fn index_of(r: u8, g: u8, b: u8) -> u8 {
+    if r == g && g == b {
+        return 216 + ((r as usize * (GREYS - 1) + 127) / 255) as u8;
+    }
+    let q = |c: u8| (c as u16 + 25) / 51;
+    (36 * q(r) + 6 * q(g) + q(b)) as u8
+}
+
+/// Playback speed-up for a run of `duration` simulated seconds.
+pub fn speed_for(duration: f64) -> f64 {
+    if duration > REAL_TIME_LIMIT {
+        duration / REAL_TIME_LIMIT
+    } else {
+        1.0
+    }
+}
+
+/// Frames per simulated second for a run of `duration` s.
+pub fn scene_fps(duration: f64) -> f64 {
+    GIF_FPS / speed_for(duration)
+}
+
+fn render_indexed(
+    scene: &Scene,
+    cam: &Camera,
+    k: usize,
+    label: &str,
+    speed: f64,
+) -> Result<Vec<u8>, String> {
+    let (w, h) = SIZE;
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let area = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        draw_frame(&area, scene, cam, &scene.frames[k], label, speed)?;
+        area.present().map_err(draw_err)?;
+    }
+    Ok(rgb
+        .chunks_exact(3)
+        .map(|c| index_of(c[0], c[1], c[2]))
+        .collect())
+}
+
+/// Bounding rectangle `(left, top, width, height)` of the pixels where `a` and `b`
+/// differ; a single pixel when they are equal.
+fn changed(a: &[u8], b: &[u8], w: usize) -> (usize, usize, usize, usize) {
+    let h = a.len() / w;
+    let (mut x0, mut x1, mut y0, mut y1) = (w, 0, h, 0);
+    for y in 0..h {
+        let (ra, rb) = (&a[y * w..(y + 1) * w], &b[y * w..(y + 1) * w]);
+        if ra == rb {
+            continue;
+        }
+        let first = ra.iter().zip(rb).position(|(p, q)| p != q).unwrap_or(0);
+        let last = w
+            - 1
+            - ra.iter()
+                .rev()
+                .zip(rb.iter().rev())
+                .position(|(p, q)| p != q)
+                .unwrap_or(0);
+        x0 = x0.min(first);
+        x1 = x1.max(last);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if x0 > x1 {
+        (0, 0, 1, 1)
+    } else {
+        (x0, y0, x1 - x0 + 1, y1 - y0 + 1)
+    }
+}
+
+/// Encodes the animation of `scene` (one line `label` under it, played `speed` times
+/// faster than real time) as a looping GIF into `out`.
+pub fn write_gif(out: impl Write, scene: &Scene, label: &str, speed: f64) -> Result<(), String> {
+    if scene.frames.is_empty() {
+        return Err("animation: no sample to draw".into());
+    }
+    let cam = Camera::fit(scene, SIZE, 90.0);
+    let frames: Vec<Vec<u8>> = (0..scene.frames.len())
+        .into_par_iter()
+        .map(|k| render_indexed(scene, &cam, k, label, speed))
+        .collect::<Result<_, _>>()?;
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let gif_err = |e: gif::EncodingError| format!("animation: {e}");
+    let mut enc = Encoder::new(out, w as u16, h as u16, &palette()).map_err(gif_err)?;
+    enc.set_repeat(Repeat::Infinite).map_err(gif_err)?;
+    let delay = (100.0 / GIF_FPS).round() as u16;
+    for (k, buf) in frames.iter().enumerate() {
+        let (left, top, fw, fh) = if k == 0 {
+            (0, 0, w, h)
+        } else {
+            changed(&frames[k - 1], buf, w)
+        };
+        let mut sub = Vec::with_capacity(fw * fh);
+        for y in top..top + fh {
+            sub.extend_from_slice(&buf[y * w + left..y * w + left + fw]);
+        }
+        let frame = GifFrame {
+            left: left as u16,
+            top: top as u16,
+            width: fw as u16,
+            height: fh as u16,
+            delay,
+            dispose: DisposalMethod::Keep,
+            buffer: Cow::Owned(sub),
+            ..GifFrame::default()
+        };
+        enc.write_frame(&frame).map_err(gif_err)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn palette_holds_the_cube_and_greys_exactly() {
+        let p = palette();
+        assert_eq!(p.len(), 768);
+        for (r, g, b) in [(0, 102, 204), (204, 51, 0), (255, 255, 153), (0, 0, 0)] {
+            let i = index_of(r, g, b) as usize;
+            assert_eq!(&p[3 * i..3 * i + 3], &[r, g, b]);
+        }
+        let white = index_of(255, 255, 255) as usize;
+        assert_eq!(&p[3 * white..3 * white + 3], &[255, 255, 255]);
+        let grey = index_of(128, 128, 128) as usize;
+        assert!((p[3 * grey] as i32 - 128).abs() <= 4);
+    }
+
+    #[test]
+    fn the_changed_rectangle_bounds_the_differences() {
+        let a = vec![0u8; 20];
+        let mut b = a.clone();
+        b[7] = 1; // (x 2, y 1)
+        b[19] = 1; // (x 4, y 3)
+        assert_eq!(changed(&a, &b, 5), (2, 1, 3, 3));
+        assert_eq!(changed(&a, &a, 5), (0, 0, 1, 1));
+    }
+}

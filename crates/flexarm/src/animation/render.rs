@@ -1,0 +1,144 @@
+//! Draws one frame of a [`Scene`] into an RGB buffer with plotters: the rigid arm as a
+//! faint ghost, each link as a thick polyline along its (magnified) deflected centre
+//! line with a dark stripe on its side that turns with the twist, the joint-2 housing,
+//! the payload box at its offset, and the time, exaggeration and end-effector deviation.
+//!
+//! Every colour drawn is one of the GIF palette's (see [`super::gif_out`]), so frames
+//! quantize without error except for anti-aliased text, which is grey on white.
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use super::camera::Camera;
+use super::scene::{add, Frame, Scene, V3};
+use crate::plot::{ensure_font, FONT};
+
+const LINK: [RGBColor; 2] = [RGBColor(0, 102, 204), RGBColor(204, 51, 0)];
+const STRIPE: RGBColor = RGBColor(255, 255, 153);
+const GHOST: RGBColor = RGBColor(221, 221, 221);
+const HOUSING: RGBColor = RGBColor(102, 102, 102);
+const BASE: RGBColor = RGBColor(153, 153, 153);
+const BOX: [RGBColor; 3] = [
+    RGBColor(0, 153, 51),
+    RGBColor(0, 102, 51),
+    RGBColor(51, 204, 102),
+];
+
+/// Tube widths of links 1 and 2 (pixels).
+const WIDTH: [u32; 2] = [11, 9];
+
+/// Why a frame could not be drawn.
+pub fn draw_err(e: impl std::fmt::Display) -> String {
+    format!("animation frame: {e}")
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+fn px(cam: &Camera, p: V3) -> (i32, i32) {
+    let (x, y, _) = cam.project(p);
+    (x.round() as i32, y.round() as i32)
+}
+
+fn polyline(area: &Area, pts: Vec<(i32, i32)>, c: RGBColor, w: u32) -> Result<(), String> {
+    area.draw(&PathElement::new(pts, c.stroke_width(w)))
+        .map_err(draw_err)
+}
+
+/// Draws frame `f` of `scene` on `area` (already sized) with camera `cam`; `label` is
+/// the run's one-line description, `speed` the playback speed-up (1 = real time).
+pub fn draw_frame(
+    area: &Area,
+    scene: &Scene,
+    cam: &Camera,
+    f: &Frame,
+    label: &str,
+    speed: f64,
+) -> Result<(), String> {
+    ensure_font();
+    area.fill(&WHITE).map_err(draw_err)?;
+    let x = scene.exaggeration;
+    // The pedestal under joint 1.
+    let (bx, by) = px(cam, [0.0; 3]);
+    area.draw(&Polygon::new(
+        vec![(bx, by), (bx - 16, by + 34), (bx + 16, by + 34)],
+        BASE.filled(),
+    ))
+    .map_err(draw_err)?;
+    // The rigid arm at the same joint angles.
+    for l in &f.links {
+        let pts = l.rigid.iter().map(|p| px(cam, *p)).collect();
+        polyline(area, pts, GHOST, 7)?;
+    }
+    let radius = |link: usize| 0.5 * WIDTH[link] as f64 / cam.pixels_per_metre;
+    for (i, l) in f.links.iter().enumerate() {
+        let n = l.rigid.len();
+        let pts = (0..n).map(|k| px(cam, l.point(k, x))).collect();
+        polyline(area, pts, LINK[i], WIDTH[i])?;
+        let stripe = (0..n)
+            .map(|k| px(cam, add(l.point(k, x), 0.6 * radius(i), l.stripe_dir(k, x))))
+            .collect();
+        polyline(area, stripe, STRIPE, 2)?;
+        let joint = px(cam, l.point(0, x));
+        let r = if i == 0 { 10 } else { 12 };
+        area.draw(&Circle::new(joint, r, HOUSING.filled()))
+            .map_err(draw_err)?;
+    }
+    // The payload: a stem from the tip to the box centre, then the box's visible faces.
+    let tip = f.links[1].point(f.links[1].rigid.len() - 1, x);
+    let centre = add(f.payload_rigid, x, f.payload_elastic);
+    polyline(area, vec![px(cam, tip), px(cam, centre)], HOUSING, 3)?;
+    let h = scene.payload_half;
+    let a = f.payload_axes;
+    let mut faces = Vec::new();
+    for j in 0..3 {
+        for s in [-1.0, 1.0] {
+            let n = a[j].map(|c| s * c);
+            let fc = add(centre, s * h[j], a[j]);
+            if !cam.faces(fc, n) {
+                continue;
+            }
+            let (u, w) = ((j + 1) % 3, (j + 2) % 3);
+            let corner = |su: f64, sw: f64| px(cam, add(add(fc, su * h[u], a[u]), sw * h[w], a[w]));
+            let quad = vec![
+                corner(-1.0, -1.0),
+                corner(1.0, -1.0),
+                corner(1.0, 1.0),
+                corner(-1.0, 1.0),
+            ];
+            faces.push((cam.depth(fc), j, quad));
+        }
+    }
+    faces.sort_by(|p, q| q.0.total_cmp(&p.0));
+    for (_, j, quad) in faces {
+        area.draw(&Polygon::new(quad.clone(), BOX[j].filled()))
+            .map_err(draw_err)?;
+        let mut edge = quad;
+        edge.push(edge[0]);
+        polyline(area, edge, RGBColor(0, 51, 0), 1)?;
+    }
+    // Text.
+    let font = (FONT, 17).into_font();
+    let bold = (FONT, 19).into_font().style(FontStyle::Bold);
+    let text = |s: String, y: i32, f: &plotters::style::FontDesc| {
+        area.draw(&Text::new(s, (12, y), f.color(&BLACK)))
+            .map_err(draw_err)
+    };
+    let mut clock = format!("t = {:.2} s", f.t);
+    if speed > 1.0 {
+        clock += &format!("  (played {speed:.3}x faster)").replace(".000x", "x");
+    }
+    text(clock, 10, &bold)?;
+    text(format!("elastic deflections drawn x{x}"), 36, &font)?;
+    text(
+        format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev),
+        58,
+        &font,
+    )?;
+    let (_, hgt) = area.dim_in_pixel();
+    text(label.to_string(), hgt as i32 - 50, &font)?;
+    text(
+        "grey: rigid arm at the same joint angles; yellow stripe: twist".into(),
+        hgt as i32 - 26,
+        &font,
+    )
+}
