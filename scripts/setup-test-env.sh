@@ -37,3 +37,18 @@ if [ "$(cat .venv/.flexarm-package.sha256 2>/dev/null)" != "$pkg_sum" ] \
   echo "$pkg_sum" > .venv/.flexarm-package.sha256
 fi
 .venv/bin/python -c 'import flexarm; print("flexarm (Python)", flexarm.__version__)'
+
+# Headless Chromium for the browser tests (crates/flexarm/tests/browser.rs): Debian's
+# chromium package, software rendering; skipped when already installed.
+if [ ! -x /usr/bin/chromium ]; then
+    if command -v apt-get >/dev/null; then
+        SUDO=""
+        [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+        $SUDO apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium
+    else
+        echo "chromium not found and apt-get not available: install Chromium as /usr/bin/chromium" >&2
+        exit 1
+    fi
+fi
+/usr/bin/chromium --version

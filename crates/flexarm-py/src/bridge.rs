@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use flexarm::embed::folder::{self, RunParts};
-use flexarm::run_cmd::prepare;
+use flexarm::run::prepare;
 use flexarm::run_summary::RunSummary;
 use flexarm::scenario::{self, OutputsSection};
 use flexarm::sweep::memory;

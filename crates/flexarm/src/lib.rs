@@ -6,7 +6,8 @@
 //! * [`run`] simulates one ([`run::prepare`], [`run::Prepared::simulate`])
 //!   and writes a run folder ([`run::run`]);
 //! * [`sweep`] and [`study`] compose those in-memory runs;
-//! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
+//! * [`plot`] draws every figure; [`animation`] and [`viewer`] show the arm moving
+//!   (`plots/arm.gif`, `view.html`); [`modes_cmd`] reports mode shapes and frequencies.
 //!
 //! The layers and what each may import: `docs/architecture.md`.
 //!
@@ -26,6 +27,7 @@
 //! # Ok::<(), flexarm::error::CliError>(())
 //! ```
 
+pub mod animation;
 pub mod control_build;
 pub mod culprit;
 pub mod embed;
@@ -52,3 +54,5 @@ pub mod signals;
 pub mod shaping;
 pub mod study;
 pub mod sweep;
+pub mod viewer;
+pub mod visuals;

@@ -12,6 +12,7 @@ pub mod mass_bias;
 pub mod observe;
 pub mod rigid;
 pub mod scalar;
+pub mod section;
 pub mod spec;
 pub mod tip_body;
 

@@ -8,7 +8,7 @@ use flexarm_core::sim::Sample;
 use crate::error::CliError;
 use crate::output::OutputFolder;
 use crate::plots_out::write_plots;
-use crate::run_cmd::{timeseries_csv, PARQUET, SCENARIO, SUMMARY, TIMESERIES};
+use crate::run::{timeseries_csv, PARQUET, SCENARIO, SUMMARY, TIMESERIES};
 use crate::run_summary::RunSummary;
 use crate::scenario::OutputsSection;
 

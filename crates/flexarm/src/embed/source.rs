@@ -50,7 +50,7 @@ pub fn set_text(key: &str, value: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::run_cmd::prepare;
+    use crate::run::prepare;
 
     #[test]
     fn text_table_and_file_resolve_alike() {

@@ -19,7 +19,7 @@ use super::grid::{check_points_with, Grid};
 use super::spec::parse_vary;
 use crate::embed::source::{self, Source};
 use crate::error::CliError;
-use crate::run_cmd::prepare;
+use crate::run::prepare;
 
 /// One point of a planned sweep.
 #[derive(Clone, Debug, PartialEq)]
