@@ -4,7 +4,7 @@ use std::path::Path;
 
 use crate::animation::{run_label, run_scene, write_animation, ANIMATION};
 use crate::error::CliError;
-use crate::run_cmd::Outcome;
+use crate::run::Outcome;
 use crate::scenario::OutputsSection;
 use crate::viewer::{write_viewer, VIEWER};
 

@@ -314,10 +314,9 @@ impl ShapedMove {
     }
 }
 
-impl crate::control::ReferenceSource for ShapedMove {
-    fn reference(&self, t: f64) -> ([f64; 2], [f64; 2], [f64; 2]) {
-        let r = ShapedMove::reference(self, t);
-        (r.angle, r.rate, r.acceleration)
+impl super::ReferenceSource for ShapedMove {
+    fn reference(&self, t: f64) -> Reference {
+        ShapedMove::reference(self, t)
     }
 }
 

@@ -10,7 +10,7 @@ use pulldown_cmark::{html, Options, Parser};
 use super::runner::Case;
 use crate::animation::{run_label, run_scene};
 use crate::error::CliError;
-use crate::run_cmd::prepare;
+use crate::run::prepare;
 use crate::scenario;
 use crate::viewer;
 
