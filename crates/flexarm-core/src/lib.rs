@@ -88,6 +88,7 @@ pub mod integrate;
 pub mod metrics;
 pub mod model;
 pub mod modes;
+pub mod names;
 pub mod params;
 pub mod sim;
 pub mod trajectory;

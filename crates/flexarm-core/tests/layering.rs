@@ -248,8 +248,8 @@ fn crate_src(name: &str) -> PathBuf {
 }
 
 /// The layer of each top-level core module; a module may import only lower layers.
-/// `metrics` (pure functions over sampled series) may import nothing.
-const LAYERS: [(&str, u8); 8] = [
+/// `metrics` (pure functions over sampled series) and `names` may import nothing.
+const LAYERS: [(&str, u8); 9] = [
     ("params", 0),
     ("modes", 1),
     ("model", 2),
@@ -258,6 +258,7 @@ const LAYERS: [(&str, u8); 8] = [
     ("control", 4),
     ("sim", 5),
     ("metrics", 0),
+    ("names", 0),
 ];
 
 #[test]

@@ -26,7 +26,9 @@
 //! # Ok::<(), flexarm::error::CliError>(())
 //! ```
 
-pub mod control_build;
+/// The controller builder, part of [`scenario`]; kept here for code written against
+/// `flexarm::control_build`.
+pub use scenario::control_build;
 pub mod error;
 pub mod metrics_report;
 pub mod modes_cmd;

@@ -1,6 +1,6 @@
-//! Run metrics for `summary.json` (contract section 7), from the samples of a run.
+//! Run metrics for `summary.json` (`docs/model.md` section 7), from the samples of a run.
 //!
-//! Definitions are those of `flexarm_core::metrics` (see `docs/metrics.md`).
+//! Definitions are those of `flexarm_core::metrics` (see `docs/control.md`, section "Metrics").
 
 use flexarm_core::metrics::{
     actuator_metrics, end_effector_metrics, joint_metrics, JointMetricsOptions, JointMove,

@@ -1,4 +1,4 @@
-//! The joint control laws (contract section 6; thesis chapter 3 and figure 27).
+//! The joint control laws (`docs/control.md`; thesis chapter 3 and figure 27).
 //!
 //! With `e = theta_ref - theta`, `ed = dtheta_ref - dtheta` per joint, the IJC part
 //! `u_pd,i = Kp_i e_i + Kv_i ed_i` ([`super::ijc`]), and the rigid (RR) model's mass
@@ -69,6 +69,10 @@ pub enum LawKind {
 }
 
 impl LawKind {
+    /// Names of the closed-loop laws (no `FromStr`: `ffc` carries its gains).
+    pub const NAMES: &'static [&'static str] =
+        &["ijc", "ijc-gravity", "nonlinear", "computed-torque", "ffc"];
+
     /// The law's name.
     pub fn name(&self) -> &'static str {
         match self {
@@ -90,6 +94,20 @@ pub enum GainChoice {
     /// Given gains (units of the law and actuator, see [`IjcGains`]; for computed torque
     /// accelerations: 1/s^2 and 1/s).
     Given(IjcGains),
+}
+
+impl GainChoice {
+    /// Names of the choices, as `control.gains` spells them (no `FromStr`: each carries
+    /// its pole or gains).
+    pub const NAMES: &'static [&'static str] = &["pole", "given"];
+
+    /// The choice's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Pole(_) => Self::NAMES[0],
+            Self::Given(_) => Self::NAMES[1],
+        }
+    }
 }
 
 /// A law with its gains resolved.

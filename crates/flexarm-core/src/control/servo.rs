@@ -1,4 +1,4 @@
-//! The joint drives: a geared DC servo (contract section 6) or an ideal torque source.
+//! The joint drives: a geared DC servo (`docs/control.md`) or an ideal torque source.
 //!
 //! # DC servo, armature inductance neglected
 //!
@@ -36,12 +36,25 @@ pub enum Actuator {
 }
 
 impl Actuator {
+    /// Every actuator, in the order of [`Actuator::NAMES`].
+    pub const ALL: [Actuator; 2] = [Self::Servo, Self::Ideal];
+    /// Names used in files and reports.
+    pub const NAMES: &'static [&'static str] = &["servo", "ideal"];
+
     /// Name used in reports: `ideal` or `servo`.
     pub fn name(self) -> &'static str {
         match self {
-            Self::Ideal => "ideal",
-            Self::Servo => "servo",
+            Self::Servo => Self::NAMES[0],
+            Self::Ideal => Self::NAMES[1],
         }
+    }
+}
+
+impl std::str::FromStr for Actuator {
+    type Err = crate::names::UnknownName;
+    /// Exactly one of [`Actuator::NAMES`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::names::parse(s, Self::NAMES, &Self::ALL)
     }
 }
 

@@ -13,7 +13,10 @@ use crate::modes::ModeFamily;
 ///
 /// The modal data of one link live in fixed-size arrays of this capacity, so
 /// the right-hand side never allocates.
-pub const MAX_MODES: usize = 6;
+pub const MAX_MODES_PER_FIELD: usize = 6;
+
+/// The former name of [`MAX_MODES_PER_FIELD`].
+pub const MAX_MODES: usize = MAX_MODES_PER_FIELD;
 
 /// The thesis's model names (chapter 2), each a preset of [`Fields`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -33,6 +36,9 @@ pub enum ModelKind {
 impl ModelKind {
     /// Every kind, in the thesis's order.
     pub const ALL: [ModelKind; 5] = [Self::Rr, Self::Tt, Self::Ttel, Self::Ttfel, Self::Tftfel];
+
+    /// The names of [`ModelKind::ALL`], in that order.
+    pub const NAMES: [&'static str; 5] = ["rr", "tt", "ttel", "ttfel", "tftfel"];
 
     /// Lower-case name used in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -71,8 +77,9 @@ impl fmt::Display for UnknownModel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "unknown model '{}': allowed are rr, tt, ttel, ttfel, tftfel",
-            self.0
+            "unknown model '{}': allowed are {}",
+            self.0,
+            ModelKind::NAMES.join(", ")
         )
     }
 }
@@ -107,9 +114,9 @@ pub struct Fields {
 pub struct ModelSpec {
     /// Which fields are on.
     pub kind: ModelKind,
-    /// Modes per bending field that is on (1 to [`MAX_MODES`]).
+    /// Modes per bending field that is on (1 to [`MAX_MODES_PER_FIELD`]).
     pub bending_modes: usize,
-    /// Modes per torsion field that is on (1 to [`MAX_MODES`]).
+    /// Modes per torsion field that is on (1 to [`MAX_MODES_PER_FIELD`]).
     pub torsion_modes: usize,
     /// Family of assumed mode shapes.
     pub mode_family: ModeFamily,
@@ -155,11 +162,11 @@ impl ModelSpec {
             ("model.bending_modes", self.bending_modes),
             ("model.torsion_modes", self.torsion_modes),
         ] {
-            if !(1..=MAX_MODES).contains(&n) {
+            if !(1..=MAX_MODES_PER_FIELD).contains(&n) {
                 return Err(ParamError {
                     key: key.into(),
                     value: n.to_string(),
-                    allowed: format!("must be an integer from 1 to {MAX_MODES}"),
+                    allowed: format!("must be an integer from 1 to {MAX_MODES_PER_FIELD}"),
                 });
             }
         }

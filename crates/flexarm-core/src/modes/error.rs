@@ -17,7 +17,7 @@ pub enum ModeError {
         /// What would have been accepted.
         allowed: &'static str,
     },
-    /// More modes were requested than [`super::MAX_MODES`].
+    /// More modes were requested than [`super::MAX_SHAPE_MODES`].
     TooManyModes {
         /// Number of modes asked for.
         requested: usize,

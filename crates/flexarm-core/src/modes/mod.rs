@@ -1,4 +1,4 @@
-//! Assumed-mode shapes of the elastic links (model contract, section 5).
+//! Assumed-mode shapes of the elastic links (`docs/model.md` section 6).
 //!
 //! Every field of a link is expanded in shapes that are **tip-normalized**: the
 //! value of each shape at the tip (`y = l`) is exactly 1, so a single-mode
@@ -67,7 +67,7 @@ pub use integrals::{BendingIntegrals, TorsionIntegrals};
 pub use quadrature::Quadrature;
 pub use torsion::TorsionModes;
 
-/// Which family of assumed-mode shapes a field uses (model contract, section 5).
+/// Which family of assumed-mode shapes a field uses (`docs/model.md` section 6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModeFamily {
     /// Shapes of a uniform cantilever with a free tip (the thesis's formulas).
@@ -75,6 +75,29 @@ pub enum ModeFamily {
     /// Shapes of a uniform cantilever carrying a rigid body at its tip
     /// (the thesis's "cantilever with payload", appendix A).
     ClampedLoaded,
+}
+
+impl ModeFamily {
+    /// Every family, in the order of [`ModeFamily::NAMES`].
+    pub const ALL: [ModeFamily; 2] = [Self::ClampedFree, Self::ClampedLoaded];
+    /// Names used in files and on the command line.
+    pub const NAMES: &'static [&'static str] = &["clamped-free", "clamped-loaded"];
+
+    /// The family's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ClampedFree => Self::NAMES[0],
+            Self::ClampedLoaded => Self::NAMES[1],
+        }
+    }
+}
+
+impl std::str::FromStr for ModeFamily {
+    type Err = crate::names::UnknownName;
+    /// Exactly one of [`ModeFamily::NAMES`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::names::parse(s, Self::NAMES, &Self::ALL)
+    }
 }
 
 /// Default number of Gauss-Legendre nodes (dimensionless count) for
@@ -88,7 +111,10 @@ pub const DEFAULT_QUADRATURE_NODES: usize = 48;
 /// Largest number of modes per field (dimensionless count) that the constructors
 /// accept; the root scans and the quadrature are sized for eigenvalues up to
 /// about `lambda = 315`.
-pub const MAX_MODES: usize = 100;
+pub const MAX_SHAPE_MODES: usize = 100;
+
+/// The former name of [`MAX_SHAPE_MODES`].
+pub const MAX_MODES: usize = MAX_SHAPE_MODES;
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn check_positive(quantity: &'static str, value: f64) -> Result<f64, ModeError> {
@@ -116,14 +142,14 @@ pub(crate) fn check_non_negative(quantity: &'static str, value: f64) -> Result<f
     }
 }
 
-/// Checks the requested number of modes against [`MAX_MODES`].
+/// Checks the requested number of modes against [`MAX_SHAPE_MODES`].
 pub(crate) fn check_mode_count(n_modes: usize) -> Result<usize, ModeError> {
-    if n_modes <= MAX_MODES {
+    if n_modes <= MAX_SHAPE_MODES {
         Ok(n_modes)
     } else {
         Err(ModeError::TooManyModes {
             requested: n_modes,
-            max: MAX_MODES,
+            max: MAX_SHAPE_MODES,
         })
     }
 }

@@ -9,8 +9,33 @@ pub enum InitialFlex {
     Undeformed,
     /// Static equilibrium under gravity with the joints held at their initial angles.
     Static,
-    /// Given values of the elastic coordinates (contract order after theta1, theta2).
+    /// Given values of the elastic coordinates (after theta1, theta2; order of `docs/model.md` section 2).
     Explicit(Vec<f64>),
+}
+
+impl InitialFlex {
+    /// Names of the choices that carry no data, as `initial.flex` spells them.
+    pub const NAMES: &'static [&'static str] = &["static", "undeformed"];
+
+    /// The choice's name (`explicit` for given values).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Static => Self::NAMES[0],
+            Self::Undeformed => Self::NAMES[1],
+            Self::Explicit(_) => "explicit",
+        }
+    }
+}
+
+impl std::str::FromStr for InitialFlex {
+    type Err = crate::names::UnknownName;
+    /// Exactly one of [`InitialFlex::NAMES`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::names::parse(s, Self::NAMES, &[0, 1]).map(|i| match i {
+            0 => Self::Static,
+            _ => Self::Undeformed,
+        })
+    }
 }
 
 /// An initial state and, for `Static`, how well equilibrium was reached.

@@ -23,6 +23,19 @@ pub enum MethodChoice {
     Fixed(Method),
 }
 
+impl MethodChoice {
+    /// `auto` and the names of [`Method::NAMES`].
+    pub const NAMES: [&'static str; 5] = ["auto", "bdf", "esdirk34", "trbdf2", "rk"];
+
+    /// The choice's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => Self::NAMES[0],
+            Self::Fixed(m) => m.name(),
+        }
+    }
+}
+
 impl FromStr for MethodChoice {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -30,7 +43,10 @@ impl FromStr for MethodChoice {
             return Ok(Self::Auto);
         }
         s.parse::<Method>().map(Self::Fixed).map_err(|_| {
-            format!("unknown method '{s}': allowed are auto, bdf, esdirk34, trbdf2, rk")
+            format!(
+                "unknown method '{s}': allowed are {}",
+                MethodChoice::NAMES.join(", ")
+            )
         })
     }
 }

@@ -6,15 +6,15 @@ use std::path::Path;
 
 use flexarm_core::integrate::{SolverOptions, MIN_RTOL};
 use flexarm_core::model::arm::ArmModel;
-use flexarm_core::model::spec::{ModelKind, ModelSpec, MAX_MODES};
+use flexarm_core::model::spec::{ModelKind, ModelSpec, MAX_MODES_PER_FIELD};
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::sim::{
     initial_state, InitialFlex, InitialState, MethodChoice, SimOptions, TorqueTable,
 };
 
+use super::control_build::{self, Built};
 use super::load::Loaded;
 use super::Scenario;
-use crate::control_build::{self, Built};
 use crate::error::CliError;
 
 /// Largest number of output samples a run may request (memory guard).
@@ -62,36 +62,32 @@ pub fn build_model(l: &Loaded) -> Result<ArmModel, CliError> {
             l,
             "model.kind",
             format!("\"{}\"", m.kind),
-            "allowed are rr, tt, ttel, ttfel, tftfel",
+            &format!("allowed are {}", ModelKind::NAMES.join(", ")),
         )
     })?;
     let modes = |key: &str, n: i64| -> Result<usize, CliError> {
         usize::try_from(n)
             .ok()
-            .filter(|n| (1..=MAX_MODES).contains(n))
+            .filter(|n| (1..=MAX_MODES_PER_FIELD).contains(n))
             .ok_or_else(|| {
                 err(
                     l,
                     key,
                     n,
-                    &format!("must be an integer from 1 to {MAX_MODES}"),
+                    &format!("must be an integer from 1 to {MAX_MODES_PER_FIELD}"),
                 )
             })
     };
     let bending_modes = modes("model.bending_modes", m.bending_modes)?;
     let torsion_modes = modes("model.torsion_modes", m.torsion_modes)?;
-    let mode_family = match m.mode_family.as_str() {
-        "clamped-free" => ModeFamily::ClampedFree,
-        "clamped-loaded" => ModeFamily::ClampedLoaded,
-        other => {
-            return Err(err(
-                l,
-                "model.mode_family",
-                format!("\"{other}\""),
-                "allowed are clamped-free, clamped-loaded",
-            ))
-        }
-    };
+    let mode_family: ModeFamily = m.mode_family.parse().map_err(|_| {
+        err(
+            l,
+            "model.mode_family",
+            format!("\"{}\"", m.mode_family),
+            &format!("allowed are {}", ModeFamily::NAMES.join(", ")),
+        )
+    })?;
     if !(m.damping_ratio.is_finite() && m.damping_ratio >= 0.0) {
         return Err(err(
             l,
@@ -130,7 +126,7 @@ pub fn sim_options(l: &Loaded) -> Result<SimOptions, CliError> {
             l,
             "simulation.method",
             format!("\"{}\"", s.method),
-            "allowed are auto, bdf, esdirk34, trbdf2, rk",
+            &format!("allowed are {}", MethodChoice::NAMES.join(", ")),
         )
     })?;
     let (t, dt) = (s.end_time, s.output_dt);
@@ -232,18 +228,14 @@ pub fn build(l: &Loaded) -> Result<Resolved, CliError> {
     let s = &l.scenario;
     let model = build_model(l)?;
     let mut opts = sim_options(l)?;
-    let flex = match s.initial.flex.as_str() {
-        "static" => InitialFlex::Static,
-        "undeformed" => InitialFlex::Undeformed,
-        other => {
-            return Err(err(
-                l,
-                "initial.flex",
-                format!("\"{other}\""),
-                "allowed are static, undeformed",
-            ))
-        }
-    };
+    let flex: InitialFlex = s.initial.flex.parse().map_err(|_| {
+        err(
+            l,
+            "initial.flex",
+            format!("\"{}\"", s.initial.flex),
+            &format!("allowed are {}", InitialFlex::NAMES.join(", ")),
+        )
+    })?;
     let table = if s.control.torque_table.is_empty() {
         None
     } else {

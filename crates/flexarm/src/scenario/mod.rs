@@ -7,6 +7,7 @@
 //! [`Scenario`] has every key spelled out and is written as `scenario.toml` with each run.
 
 mod build;
+pub mod control_build;
 mod default_text;
 mod keys;
 mod load;

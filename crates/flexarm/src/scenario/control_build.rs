@@ -1,16 +1,19 @@
 //! The one builder of controllers: from a scenario's `[control]` and `[trajectory]`
 //! sections to a [`Controller`], with what the summary reports of it.
 
+use flexarm_core::control::laws::LAW_NAMES;
 use flexarm_core::control::{Actuator, GainChoice, IjcGains, JointController, LawKind};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::sim::{Controller, OpenLoop, Passive, TorqueTable};
 use flexarm_core::trajectory::{Move, Profile};
 
+use super::{ControlSection, TrajectorySection};
 use crate::error::CliError;
-use crate::scenario::{ControlSection, TrajectorySection};
 
-/// Controller kinds accepted by `control.kind`.
-pub const KINDS: &str = "ijc, ijc-gravity, nonlinear, computed-torque, ffc, open-loop, none";
+/// Controller kinds accepted by `control.kind`, as messages list them.
+pub fn kinds() -> String {
+    LAW_NAMES.join(", ")
+}
 
 /// A controller built from a scenario, with what the summary reports of it.
 pub struct Built {
@@ -47,7 +50,8 @@ fn law(c: &ControlSection, n: usize, label: &str) -> Result<Option<LawKind>, Cli
         "open-loop" | "none" => return Ok(None),
         other => {
             return Err(CliError::input(format!(
-                "{label}: control.kind = \"{other}\": allowed are {KINDS}"
+                "{label}: control.kind = \"{other}\": allowed are {}",
+                kinds()
             )))
         }
     }))
@@ -87,15 +91,13 @@ pub fn build(
             c.kind
         )));
     }
-    let actuator = match c.actuator.as_str() {
-        "servo" => Actuator::Servo,
-        "ideal" => Actuator::Ideal,
-        other => {
-            return Err(bad(format!(
-                "control.actuator = \"{other}\": allowed are servo, ideal"
-            )))
-        }
-    };
+    let actuator: Actuator = c.actuator.parse().map_err(|_| {
+        bad(format!(
+            "control.actuator = \"{}\": allowed are {}",
+            c.actuator,
+            Actuator::NAMES.join(", ")
+        ))
+    })?;
     let gains = match c.gains.as_str() {
         "given" => {
             if c.kp.iter().chain(&c.kv).any(|x| !x.is_finite()) {
@@ -117,7 +119,8 @@ pub fn build(
         }
         other => {
             return Err(bad(format!(
-                "control.gains = \"{other}\": allowed are pole, given"
+                "control.gains = \"{other}\": allowed are {}",
+                GainChoice::NAMES.join(", ")
             )))
         }
     };
