@@ -1,4 +1,4 @@
-//! Actuators and joint controllers (thesis chapter 3 and figure 27; contract section 6).
+//! Actuators and joint controllers (thesis chapter 3 and figure 27; `docs/control.md`).
 //!
 //! * [`servo`]: the geared DC servo of each joint (armature inductance neglected),
 //!   with voltage and peak-torque saturation, and the ideal torque source.

@@ -1,4 +1,4 @@
-//! Run metrics (contract section 7): pure functions over sampled time series.
+//! Run metrics (`docs/model.md` section 7): pure functions over sampled time series.
 //!
 //! Every function takes the sample times `t` (s, finite, strictly increasing,
 //! at least one sample) and series of the same length, and returns a plain

@@ -1,7 +1,7 @@
 //! The constant inertial and elastic data the equations of motion need.
 //!
-//! These are the modal integrals of contract section 4, computed once per
-//! model (see `build.rs`): for each link the Gram matrix of the basis
+//! These are the modal integrals of `docs/model.md` section 4, computed once per
+//! model (by `ArmModel::new`, `arm.rs`): for each link the Gram matrix of the basis
 //! `[1, y, phi_1, .., phi_K]` weighted by rhoA (translation), the Gram matrix of
 //! `[1, gamma_1, .., gamma_K]` weighted by rhoIp (torsion), and the stiffness
 //! matrices `EI int phi'' phi''` and `GJ int gamma' gamma'`.

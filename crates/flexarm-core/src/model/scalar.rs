@@ -41,7 +41,7 @@ pub fn mul_rot_y<D: Real>(r: &Matrix3<D>, s: D, co: D) -> Matrix3<D> {
     out
 }
 
-/// `ROTx(a)` from the contract, section 1.
+/// `ROTx(a)` from `docs/model.md` section 1.
 #[inline]
 pub fn rot_x<D: Real>(a: D) -> Matrix3<D> {
     let (s, co) = a.sin_cos();

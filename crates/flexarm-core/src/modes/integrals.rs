@@ -1,5 +1,5 @@
 //! Modal integrals of the bending and torsion fields: everything the energies
-//! (model contract, section 4) need from the shapes.
+//! (`docs/model.md` section 4) need from the shapes.
 //!
 //! Bending: the kinetic energy of `rho_a |dp/dt|^2` over a link is a quadratic form
 //! in the coefficients of the basis `[1, y, phi_1, .., phi_K]` (rigid translation,

@@ -5,7 +5,7 @@ use super::link::LinkParams;
 use super::motor::Motor;
 use super::payload::{Hub, Payload};
 
-/// Standard gravity used by the presets, m/s^2 (contract section 1: g = 9.81).
+/// Standard gravity used by the presets, m/s^2 (`docs/model.md` section 1: g = 9.81).
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Everything the dynamic model needs to know about the physical arm.

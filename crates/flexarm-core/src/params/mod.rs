@@ -2,7 +2,7 @@
 //! thesis presets.
 //!
 //! All quantities are SI (m, kg, s, rad, N, N m, Pa, V, A, ohm). The parts follow
-//! the physics contract (`shared/spec/model.md`, sections 1-6):
+//! the model (`docs/model.md`; actuators in `docs/control.md`):
 //!
 //! - [`Material`] and [`Section`] give a [`LinkParams`] its distributed properties
 //!   rhoA (kg/m), EI and GJ (N m^2) and rhoIp (kg m);

@@ -1,4 +1,4 @@
-//! Geared DC servo drive of one joint (thesis chapter 3; contract section 6).
+//! Geared DC servo drive of one joint (thesis chapter 3; `docs/control.md`).
 //!
 //! Armature inductance is neglected: `i = (v - Kb wm) / R`, motor torque `Kt i`
 //! limited to `peak_torque`, joint torque `N Kt i`, `wm = N dtheta/dt`.

@@ -1,4 +1,4 @@
-//! One row of a run's time series (contract section 7, the columns that exist so far).
+//! One row of a run's time series (`docs/model.md` section 7, the columns that exist so far).
 
 /// Outputs at one sample time, SI units, radians.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! Reference joint moves (thesis chapter 3, contract section 6).
+//! Reference joint moves (thesis chapter 3, `docs/control.md`).
 //!
 //! A [`Move`] takes both joints from `start` to `goal` (rad) in one shared
 //! `duration` (s) beginning at `t0` (s), with one of three [`Profile`]s:
@@ -71,7 +71,7 @@ impl std::error::Error for TrajectoryError {}
 pub enum Profile {
     /// Constant `+a` then `-a` (thesis formulas), `a = 4 D / T^2`.
     BangBang,
-    /// Triangular acceleration pulses `+a`, `-a`, `a = 8 D / T^2` (contract section 6).
+    /// Triangular acceleration pulses `+a`, `-a`, `a = 8 D / T^2` (`docs/control.md`).
     Ramp,
     /// Minimum-jerk quintic, peak acceleration `(10/sqrt 3) D / T^2`.
     Quintic,

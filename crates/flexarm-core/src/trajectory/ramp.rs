@@ -1,4 +1,4 @@
-//! The ramped-acceleration move made rest-to-rest (contract section 6).
+//! The ramped-acceleration move made rest-to-rest (`docs/control.md`).
 //!
 //! The thesis (chapter 3) prints, for `0 <= t <= tf`,
 //!
