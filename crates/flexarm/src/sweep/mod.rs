@@ -4,13 +4,13 @@
 //!
 //! The steps, in order; nothing is written before step 5, so bad input writes nothing:
 //!
-//! 1. parse `--jobs` and every `--vary` ([`spec`]) and check the grid ([`grid`]);
+//! 1. parse `--jobs` and every `--vary` (`spec`) and check the grid (`grid`);
 //! 2. load and hash the base scenario, then load and prepare every point;
-//! 3. check the `--out` folder and its `sweep.json` ([`identity`]);
-//! 4. open, lock and check an existing `results.csv` ([`store`]);
+//! 3. check the `--out` folder and its `sweep.json` (`identity`);
+//! 4. open, lock and check an existing `results.csv` (`store`);
 //! 5. create the folder, write `sweep.json`, the header or the repair of a cut line;
-//! 6. run the points not yet present in parallel, appending each row ([`execute`]);
-//! 7. rewrite `results.csv` sorted in grid order, draw the plots ([`plots`]), report.
+//! 6. run the points not yet present in parallel, appending each row (`execute`);
+//! 7. rewrite `results.csv` sorted in grid order, draw the plots (`plots`), report.
 
 mod columns;
 mod csv;
