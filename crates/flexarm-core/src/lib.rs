@@ -90,6 +90,7 @@ pub mod linear;
 pub mod metrics;
 pub mod model;
 pub mod modes;
+pub mod names;
 pub mod params;
 pub mod sim;
 pub mod trajectory;

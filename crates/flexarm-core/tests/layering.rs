@@ -248,8 +248,8 @@ fn crate_src(name: &str) -> PathBuf {
 }
 
 /// The layer of each top-level core module; a module may import only lower layers.
-/// `metrics` (pure functions over sampled series) may import nothing.
-const LAYERS: [(&str, u8); 8] = [
+/// `metrics` (pure functions over sampled series) and `names` may import nothing.
+const LAYERS: [(&str, u8); 10] = [
     ("params", 0),
     ("modes", 1),
     ("model", 2),
@@ -257,7 +257,9 @@ const LAYERS: [(&str, u8); 8] = [
     ("trajectory", 3),
     ("control", 4),
     ("sim", 5),
+    ("linear", 6),
     ("metrics", 0),
+    ("names", 0),
 ];
 
 #[test]

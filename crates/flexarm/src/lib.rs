@@ -28,9 +28,11 @@
 //! ```
 
 pub mod animation;
-pub mod control_build;
 pub mod culprit;
 pub mod embed;
+/// The controller builder, part of [`scenario`]; kept here for code written against
+/// `flexarm::control_build`.
+pub use scenario::control_build;
 pub mod error;
 pub mod linear_cmd;
 pub mod metrics_report;

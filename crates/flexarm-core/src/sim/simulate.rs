@@ -25,6 +25,19 @@ pub enum MethodChoice {
     Fixed(Method),
 }
 
+impl MethodChoice {
+    /// `auto` and the names of [`Method::NAMES`].
+    pub const NAMES: [&'static str; 6] = ["auto", "bdf", "esdirk34", "trbdf2", "rk", "vern8"];
+
+    /// The choice's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => Self::NAMES[0],
+            Self::Fixed(m) => m.name(),
+        }
+    }
+}
+
 impl FromStr for MethodChoice {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -33,8 +46,8 @@ impl FromStr for MethodChoice {
         }
         s.parse::<Method>().map(Self::Fixed).map_err(|_| {
             format!(
-                "unknown method '{s}': allowed are auto, {}",
-                Method::NAMES.join(", ")
+                "unknown method '{s}': allowed are {}",
+                MethodChoice::NAMES.join(", ")
             )
         })
     }
