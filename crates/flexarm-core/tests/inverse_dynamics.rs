@@ -2,6 +2,9 @@
 //! route: `r(q, qdot, qddot) = M qddot + h` for arbitrary accelerations, `r = Q` at the
 //! accelerations of the forward dynamics, and the two exact Jacobians equal to round-off.
 
+// Index loops mirror the sums of the equations being checked.
+#![allow(clippy::needless_range_loop)]
+
 use flexarm_core::benchmark::fall::fall_model;
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::inverse_dynamics::inverse_dynamics;
