@@ -103,6 +103,9 @@ pub fn most_deviant(l: &Loaded, prefixes: &[&str], extra: &[&str]) -> Option<Cul
         ) else {
             continue;
         };
+        if v == pv || !v.is_finite() || !pv.is_finite() {
+            continue;
+        }
         let decades = if pv != 0.0 {
             (v.abs() / pv.abs()).log10().abs()
         } else if let Some((_, scale)) = SCALES.iter().find(|(k, _)| *k == key) {

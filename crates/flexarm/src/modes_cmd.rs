@@ -225,7 +225,7 @@ pub fn report(model: &ArmModel) -> Result<ModesReport, CliError> {
 
 /// The locked-arm part of the report, with the stability verdict.
 fn locked_report(coordinates: Vec<String>, omega: Vec<f64>) -> LockedReport {
-    let unstable_modes = omega.iter().filter(|w| !(**w >= 0.0)).count();
+    let unstable_modes = omega.iter().filter(|w| w.is_nan() || **w < 0.0).count();
     let warning = (unstable_modes > 0).then(|| {
         format!(
             "the pose is unstable with the joints locked: {unstable_modes} negative \

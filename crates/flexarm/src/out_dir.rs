@@ -68,6 +68,32 @@ impl DirLock {
     }
 }
 
+/// Files only flexarm's outputs hold.
+const OURS: [&str; 4] = [
+    "summary.json",
+    "timeseries.csv",
+    "scenario.toml",
+    "report.md",
+];
+
+/// Whether a sibling is a flexarm folder (so a user's `DIR.old-2023` backup is never
+/// touched): a complete one (`new`, `old`) holds `summary.json`; an unfinished one (`tmp`)
+/// is empty or holds one of the files only flexarm writes.
+fn looks_like_ours(path: &Path, kind: &str) -> bool {
+    if kind != "tmp" {
+        return path.join(crate::output::MARKER).is_file();
+    }
+    let Ok(mut d) = fs::read_dir(path) else {
+        return false;
+    };
+    let mut empty = true;
+    let ours = d.any(|e| {
+        empty = false;
+        e.is_ok_and(|e| OURS.iter().any(|f| e.file_name() == *f))
+    });
+    ours || empty
+}
+
 /// A leftover sibling of `DIR`.
 #[derive(Debug)]
 struct Leftover {
@@ -89,7 +115,7 @@ fn leftovers(parent: &Path, name: &str) -> Result<Vec<Leftover>, CliError> {
             continue;
         };
         let path = e.path();
-        if !e.file_type().is_ok_and(|t| t.is_dir()) {
+        if !e.file_type().is_ok_and(|t| t.is_dir()) || !looks_like_ours(&path, kind) {
             continue;
         }
         match DirLock::try_take(&path) {
@@ -377,16 +403,25 @@ mod tests {
         for (kind, v) in [("old", "previous"), ("new", "latest"), ("tmp", "half")] {
             let p = sibling(parent, "out", kind, 1);
             fs::create_dir(&p).unwrap();
-            fs::write(p.join("v"), v).unwrap();
+            fs::write(p.join("summary.json"), v).unwrap();
         }
+        // A user's folder that merely has such a name is left alone.
+        let mine = parent.join("out.old-2023");
+        fs::create_dir(&mine).unwrap();
+        fs::write(mine.join("notes.txt"), "keep").unwrap();
         let said = recover(parent, "out", &target).unwrap();
-        assert_eq!(fs::read_to_string(target.join("v")).unwrap(), "latest");
+        assert_eq!(
+            fs::read_to_string(target.join("summary.json")).unwrap(),
+            "latest"
+        );
         assert_eq!(said.len(), 3, "{said:?}");
-        assert_eq!(fs::read_dir(parent).unwrap().count(), 1, "{said:?}");
+        assert_eq!(fs::read_dir(parent).unwrap().count(), 2, "{said:?}");
+        assert!(mine.join("notes.txt").is_file());
         // Only the previous result survived: it is put back.
         let p = sibling(parent, "out", "old", 2);
         fs::remove_dir_all(&target).unwrap();
         fs::create_dir(&p).unwrap();
+        fs::write(p.join("summary.json"), "previous").unwrap();
         recover(parent, "out", &target).unwrap();
         assert!(target.is_dir() && !p.exists());
     }

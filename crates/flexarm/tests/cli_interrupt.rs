@@ -307,3 +307,27 @@ fn an_input_inside_the_replaced_folder_is_refused() {
     assert!(table.is_file(), "the input was kept");
     assert_eq!(entries(dir.path()), vec!["out"]);
 }
+
+#[test]
+fn sigint_during_a_study_removes_its_temporary_folder() {
+    let dir = TempDir::new().unwrap();
+    let mut child = flexarm(dir.path())
+        .args([
+            "study", "thesis", "--quick", "--quiet", "--jobs", "1", "--out", "out",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let tmp = wait_for_tmp(dir.path(), &mut child);
+    send(&child, "INT");
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("removed the unfinished output folder"),
+        "{stderr}"
+    );
+    assert!(!tmp.exists());
+    assert!(entries(dir.path()).is_empty());
+}

@@ -256,6 +256,31 @@ fn an_integration_failure_names_the_likely_key() {
 }
 
 #[test]
+fn an_enormous_damping_ratio_is_named_when_the_integration_fails() {
+    let (code, stderr, _, _) = run(&[
+        "run",
+        "--quiet",
+        "--set",
+        "model.damping_ratio=1e12",
+        "--set",
+        "simulation.method=rk",
+        "--set",
+        "simulation.max_steps=2000",
+        "--set",
+        "simulation.end_time=0.1",
+        "--set",
+        "outputs.plots=false",
+        "--out",
+        "o",
+    ]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("likely key: model.damping_ratio = 1000000000000"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn modes_says_when_the_pose_is_unstable() {
     let soft = [
         "modes",

@@ -7,7 +7,8 @@
 //! linear cantilever overestimates the exact (elastica) tip deflection by about 1 %
 //! (Bisshopp and Drucker 1945), and the shortening of the link, which the model neglects,
 //! is about 0.6 % of its length; a twist of 0.1 rad is the same ratio for torsion.
-//! The thesis's arms stay two orders of magnitude inside these bounds.
+//! The thesis's default case (1 kg payload) reaches 0.44 % of link 2's length (4.4 mm)
+//! and 0.0013 rad; its heaviest payload, 14 kg, 4.5 % (45 mm) and 0.015 rad.
 
 /// Largest tip deflection the model is used for, as a fraction of the link length.
 pub const MAX_DEFLECTION_RATIO: f64 = 0.1;
@@ -101,7 +102,7 @@ pub fn worst_tip(w: [f64; 2], eta: [f64; 2], lengths: [f64; 2]) -> Option<Excess
 
 /// The field beyond its bound, if any (see [`worst_tip`]).
 pub fn beyond_bound(w: [f64; 2], eta: [f64; 2], lengths: [f64; 2]) -> Option<Excess> {
-    worst_tip(w, eta, lengths).filter(|e| !(e.ratio() <= 1.0))
+    worst_tip(w, eta, lengths).filter(|e| e.ratio() > 1.0 || e.value.is_nan())
 }
 
 #[cfg(test)]
