@@ -113,7 +113,7 @@
       var dist = 2.5 * radius / S.zoom;
       var eye = add(target, dist, back), fwd = [-back[0], -back[1], -back[2]];
       var right = unit(cross(fwd, [0, 0, 1])), up = cross(right, fwd);
-      var f = 3.6 * Math.min(arm.width, arm.height);
+      var f = 2.7 * Math.min(arm.width, arm.height);
       return {
         eye: eye, dist: dist,
         p: function (q) {

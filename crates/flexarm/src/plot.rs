@@ -333,13 +333,28 @@ where
         // data point).
         let spec = ctx.as_coord_spec();
         let pixels: Vec<(i32, i32)> = pts.iter().map(|p| spec.translate(p)).collect();
-        let pixels = thin(&pixels, 3.0);
         let area = ctx.plotting_area().strip_coord_spec();
         let base = area.get_base_pixel();
         let rel = |d: &[(i32, i32)]| {
             d.iter()
                 .map(|&(x, y)| (x - base.0, y - base.1))
                 .collect::<Vec<_>>()
+        };
+        // A series denser than its pixel columns (a time series at 2 ms) is drawn as the
+        // band between each column's lowest and highest value, lightly, and the line of
+        // the column means: fast oscillation shows as a band of its true amplitude and
+        // no longer hides the slow motion.
+        let pixels = match columns(&pixels) {
+            Some(cols) => {
+                let mut band: Vec<(i32, i32)> = cols.iter().map(|c| (c.0, c.1)).collect();
+                band.extend(cols.iter().rev().map(|c| (c.0, c.2)));
+                if cols.iter().any(|c| c.2 - c.1 > 3) {
+                    area.draw(&Polygon::new(rel(&band), color.mix(0.3).filled()))
+                        .map_err(err)?;
+                }
+                thin(&cols.iter().map(|c| (c.0, c.3)).collect::<Vec<_>>(), 3.0)
+            }
+            None => thin(&pixels, 3.0),
         };
         if s.dashed {
             for dash in dashes(&pixels, 14.0, 8.0) {
@@ -380,6 +395,36 @@ where
         .map_err(err)
 }
 
+/// Per pixel column of a polyline sampled more densely than two points per column and
+/// in increasing x: `(x, lowest y, highest y, mean y)`; `None` otherwise.
+fn columns(pts: &[(i32, i32)]) -> Option<Vec<(i32, i32, i32, i32)>> {
+    let (first, last) = (pts.first()?, pts.last()?);
+    let span = (last.0 - first.0).max(0) as usize + 1;
+    if pts.len() < 2 * span || pts.windows(2).any(|w| w[1].0 < w[0].0) {
+        return None;
+    }
+    let mut out: Vec<(i32, i32, i32, i32)> = Vec::with_capacity(span);
+    let (mut sum, mut n) = (0i64, 0i64);
+    for &(x, y) in pts {
+        match out.last_mut() {
+            Some(c) if c.0 == x => {
+                c.1 = c.1.min(y);
+                c.2 = c.2.max(y);
+            }
+            _ => {
+                out.push((x, y, y, y));
+                (sum, n) = (0, 0);
+            }
+        }
+        sum += i64::from(y);
+        n += 1;
+        if let Some(c) = out.last_mut() {
+            c.3 = (sum as f64 / n as f64).round() as i32;
+        }
+    }
+    Some(out)
+}
+
 /// The points of the polyline `pts` (pixels) at least `min` pixels from the previous
 /// point kept; the last point is always kept.
 fn thin(pts: &[(i32, i32)], min: f64) -> Vec<(i32, i32)> {
@@ -388,10 +433,8 @@ fn thin(pts: &[(i32, i32)], min: f64) -> Vec<(i32, i32)> {
         let far = out.last().is_none_or(|&q: &(i32, i32)| {
             ((((p.0 - q.0).pow(2) + (p.1 - q.1).pow(2)) as f64).sqrt()) >= min
         });
-        if far || i + 1 == pts.len() {
-            if out.last() != Some(&p) {
-                out.push(p);
-            }
+        if (far || i + 1 == pts.len()) && out.last() != Some(&p) {
+            out.push(p);
         }
     }
     out
@@ -541,6 +584,19 @@ mod tests {
             legend_corner(&chart(vec![])),
             SeriesLabelPosition::UpperLeft
         ));
+    }
+
+    #[test]
+    fn dense_series_reduce_to_column_bands_and_means() {
+        // Four points per column alternating 0 and 10: band 0..10, mean 5.
+        let pts: Vec<(i32, i32)> = (0..12).map(|k| (k / 4, 10 * (k % 2))).collect();
+        assert_eq!(
+            columns(&pts),
+            Some(vec![(0, 0, 10, 5), (1, 0, 10, 5), (2, 0, 10, 5)])
+        );
+        // Sparse or backwards: drawn as given.
+        assert_eq!(columns(&[(0, 0), (5, 1)]), None);
+        assert_eq!(columns(&[(3, 0), (2, 0), (2, 1), (2, 2), (1, 1)]), None);
     }
 
     #[test]

@@ -214,7 +214,7 @@ fn gif_has_the_expected_frames_and_they_differ() {
     opts.set_color_output(gif::ColorOutput::RGBA);
     let mut dec = opts.read_info(file).unwrap();
     let (w, h) = (dec.width() as usize, dec.height() as usize);
-    assert_eq!((w, h), (640, 480));
+    assert_eq!((w, h), (480, 360));
     // Compose the frames (each stores the rectangle that changed).
     let mut canvas = vec![0u8; w * h * 4];
     let mut frames = Vec::new();

@@ -15,7 +15,7 @@ use super::render::{draw_err, draw_frame};
 use super::scene::Scene;
 
 /// Image size of the animation (pixels).
-pub const SIZE: (u32, u32) = (640, 480);
+pub const SIZE: (u32, u32) = (480, 360);
 
 /// Playback rate of the GIF (frames per second of playback).
 pub const GIF_FPS: f64 = 25.0;
@@ -122,7 +122,7 @@ pub fn write_gif(out: impl Write, scene: &Scene, label: &str, speed: f64) -> Res
     if scene.frames.is_empty() {
         return Err("animation: no sample to draw".into());
     }
-    let cam = Camera::fit(scene, SIZE, 90.0);
+    let cam = Camera::fit(scene, SIZE, 64.0);
     let frames: Vec<Vec<u8>> = (0..scene.frames.len())
         .into_par_iter()
         .map(|k| render_indexed(scene, &cam, k, label, speed))

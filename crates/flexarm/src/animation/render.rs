@@ -25,7 +25,7 @@ const BOX: [RGBColor; 3] = [
 ];
 
 /// Tube widths of links 1 and 2 (pixels).
-const WIDTH: [u32; 2] = [11, 9];
+const WIDTH: [u32; 2] = [9, 7];
 
 /// Why a frame could not be drawn.
 pub fn draw_err(e: impl std::fmt::Display) -> String {
@@ -60,7 +60,7 @@ pub fn draw_frame(
     // The pedestal under joint 1.
     let (bx, by) = px(cam, [0.0; 3]);
     area.draw(&Polygon::new(
-        vec![(bx, by), (bx - 16, by + 34), (bx + 16, by + 34)],
+        vec![(bx, by), (bx - 12, by + 26), (bx + 12, by + 26)],
         BASE.filled(),
     ))
     .map_err(draw_err)?;
@@ -79,7 +79,7 @@ pub fn draw_frame(
             .collect();
         polyline(area, stripe, STRIPE, 2)?;
         let joint = px(cam, l.point(0, x));
-        let r = if i == 0 { 10 } else { 12 };
+        let r = if i == 0 { 8 } else { 9 };
         area.draw(&Circle::new(joint, r, HOUSING.filled()))
             .map_err(draw_err)?;
     }
@@ -117,28 +117,28 @@ pub fn draw_frame(
         polyline(area, edge, RGBColor(0, 51, 0), 1)?;
     }
     // Text.
-    let font = (FONT, 17).into_font();
-    let bold = (FONT, 19).into_font().style(FontStyle::Bold);
+    let font = (FONT, 14).into_font();
+    let bold = (FONT, 16).into_font().style(FontStyle::Bold);
     let text = |s: String, y: i32, f: &plotters::style::FontDesc| {
-        area.draw(&Text::new(s, (12, y), f.color(&BLACK)))
+        area.draw(&Text::new(s, (10, y), f.color(&BLACK)))
             .map_err(draw_err)
     };
     let mut clock = format!("t = {:.2} s", f.t);
     if speed > 1.0 {
         clock += &format!("  (played {speed:.3}x faster)").replace(".000x", "x");
     }
-    text(clock, 10, &bold)?;
-    text(format!("elastic deflections drawn x{x}"), 36, &font)?;
+    text(clock, 8, &bold)?;
+    text(format!("elastic deflections drawn x{x}"), 30, &font)?;
     text(
         format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev),
-        58,
+        48,
         &font,
     )?;
     let (_, hgt) = area.dim_in_pixel();
-    text(label.to_string(), hgt as i32 - 50, &font)?;
+    text(label.to_string(), hgt as i32 - 42, &font)?;
     text(
-        "grey: rigid arm at the same joint angles; yellow stripe: twist".into(),
-        hgt as i32 - 26,
+        "grey: rigid arm; yellow stripe: twist".into(),
+        hgt as i32 - 22,
         &font,
     )
 }
