@@ -8,6 +8,7 @@
 //! * [`sweep`] and [`study`] compose those in-memory runs;
 //! * [`plot`] draws every figure; [`modes_cmd`] reports mode shapes and frequencies.
 
+pub mod bode_cmd;
 pub mod control_build;
 pub mod error;
 pub mod linear_cmd;

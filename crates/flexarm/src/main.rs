@@ -122,6 +122,13 @@ In Python: d = json.load(open('lin.json')); control.ss(d['a'], d['b'], d['c'], d
 Exit codes: 0 success, 2 bad input, 1 linearization failure."
     )]
     Linearize(flexarm::linear_cmd::LinearizeArgs),
+    /// Frequency response of the linear model: bode.csv and a Bode plot with the modes marked.
+    #[command(
+        after_help = "Examples:\n  flexarm bode --at goal --loop closed --from theta1_ref --to ee\n  \
+flexarm bode --from tau2 --to w2_tip --range-hz 1,200\n\n\
+Exit codes: 0 success, 2 bad input, 1 linearization failure."
+    )]
+    Bode(flexarm::bode_cmd::BodeArgs),
     /// Print the default scenario as commented TOML, a starting point for your own.
     #[command(after_help = "Example:\n  flexarm scenario > mine.toml && flexarm run mine.toml")]
     Scenario,
@@ -189,6 +196,7 @@ fn main() {
         }
         Some(Command::Sweep(args)) => sweep::run(args),
         Some(Command::Linearize(args)) => flexarm::linear_cmd::run(args),
+        Some(Command::Bode(args)) => flexarm::bode_cmd::run(args),
         Some(Command::Study(args)) => study::run(args),
         Some(Command::Scenario) => {
             print!("{}", scenario::default_scenario_text());
