@@ -28,6 +28,7 @@
 //! ```
 
 pub mod animation;
+pub mod bode_cmd;
 pub mod culprit;
 pub mod embed;
 /// The controller builder, part of [`scenario`]; kept here for code written against
