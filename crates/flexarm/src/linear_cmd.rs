@@ -9,7 +9,7 @@ use flexarm_core::linear::{self, Inputs, LinearModel, LoopKind, Mode};
 use flexarm_core::model::arm::ArmModel;
 use serde::Serialize;
 
-use crate::control_build;
+use crate::scenario::control_build;
 use crate::error::CliError;
 use crate::scenario::{self, Loaded};
 
