@@ -37,6 +37,11 @@ pub trait Controller {
     fn drives(&self, _t: f64, _q: &[f64], _qd: &[f64]) -> Option<[ActuatorState; 2]> {
         None
     }
+
+    /// Forgets what the controller remembers between calls (a zero-order hold's held
+    /// commands), so that a new run from t = 0 starts as with a new controller. Called
+    /// after a trial integration such as `auto`'s probe. The default keeps nothing.
+    fn reset(&self) {}
 }
 
 /// No torques at all: the arm moves under gravity alone.

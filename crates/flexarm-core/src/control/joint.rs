@@ -189,6 +189,12 @@ impl<R: ReferenceSource> JointController<R> {
 }
 
 impl<R: ReferenceSource> Controller for JointController<R> {
+    fn reset(&self) {
+        let mut s = self.lock();
+        s.held = [(i64::MIN, [0.0; 2]); HOLD_SLOTS];
+        s.next = 0;
+    }
+
     fn torques(&self, t: f64, q: &[f64], qd: &[f64]) -> [f64; 2] {
         if q.len() < 2 || qd.len() < 2 {
             return [f64::NAN; 2];

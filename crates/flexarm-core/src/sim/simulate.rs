@@ -252,6 +252,7 @@ pub fn simulate<C: Controller + ?Sized>(
         MethodChoice::Fixed(m) => (m, 0.0),
         MethodChoice::Auto => auto_method_probe(model, controller, init, opts),
     };
+    controller.reset(); // the probe must leave no held command behind
     let system = ArmSystem::new(d, controller);
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let mut ws = d.workspace();
