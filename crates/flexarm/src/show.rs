@@ -17,7 +17,7 @@ pub fn num(x: f64) -> String {
 }
 
 /// `text` with every long plain number (a decimal of more than [`MAX_PLAIN`] characters
-/// or an integer of more than [`MAX_INTEGER`] digits, not part of a word such as a hash
+/// or an integer of more than `MAX_INTEGER` (24) digits, not part of a word such as a hash
 /// or a file name) rewritten in exponent notation.
 pub fn tidy_numbers(text: &str) -> String {
     let b = text.as_bytes();
