@@ -16,7 +16,7 @@ pub fn num(x: f64) -> String {
     }
 }
 
-/// `text` with every long plain number (a decimal of more than [`MAX_PLAIN`] characters
+/// `text` with every long plain number (a decimal of more than `MAX_PLAIN` (16) characters
 /// or an integer of more than `MAX_INTEGER` (24) digits, not part of a word such as a hash
 /// or a file name) rewritten in exponent notation.
 pub fn tidy_numbers(text: &str) -> String {
