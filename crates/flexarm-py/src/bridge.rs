@@ -5,16 +5,16 @@
 
 use std::path::{Path, PathBuf};
 
-use flexarm::embed::folder::{self, RunParts};
-use flexarm::run::prepare;
+use flexarm::embed::folder;
+use flexarm::run::{prepare, write_folder, RunParts};
 use flexarm::run_summary::RunSummary;
-use flexarm::scenario::{self, OutputsSection};
+use flexarm::scenario::{self, Loaded};
 use flexarm::sweep::memory;
 use flexarm::{embed, modes_cmd};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::dynamics::Dynamics;
 use flexarm_core::model::mass_bias::Terms;
-use flexarm_core::sim::{static_configuration, Sample};
+use flexarm_core::sim::{static_configuration, Sample, SimResult};
 use nalgebra::{DMatrix, DVector};
 
 pub use embed::source::{set_text, Source};
@@ -47,15 +47,13 @@ fn input(message: String) -> Error {
 
 /// One run held in memory: what `flexarm run` would write.
 pub struct RunData {
-    samples: Vec<Sample>,
-    /// The state [q, qdot] at each sample.
-    pub states: Vec<Vec<f64>>,
+    loaded: Loaded,
+    scenario_text: String,
+    model: ArmModel,
+    result: SimResult,
     summary: RunSummary,
     /// `summary.json` as text.
     pub summary_json: String,
-    /// The resolved scenario (`scenario.toml`).
-    pub scenario_text: String,
-    outputs: OutputsSection,
     /// Why and when the simulation failed; `None` when it completed.
     pub failure: Option<String>,
     /// Coordinate names of the model.
@@ -75,30 +73,40 @@ pub fn units() -> &'static [&'static str] {
 impl RunData {
     /// Number of samples.
     pub fn len(&self) -> usize {
-        self.samples.len()
+        self.result.samples.len()
+    }
+
+    /// The state [q, qdot] at each sample.
+    pub fn states(&self) -> &[Vec<f64>] {
+        &self.result.states
+    }
+
+    /// The resolved scenario (`scenario.toml`).
+    pub fn scenario_text(&self) -> &str {
+        &self.scenario_text
     }
 
     /// The time series row by row, in [`columns`] order.
     pub fn table(&self) -> Vec<f64> {
-        self.samples.iter().flat_map(|s| s.values()).collect()
+        self.result.samples.iter().flat_map(|s| s.values()).collect()
     }
 
     /// Writes the run folder `out`, as `flexarm run --out out` does.
     pub fn save(&self, out: &Path) -> Result<PathBuf, Error> {
         let parts = RunParts {
-            samples: &self.samples,
-            scenario_text: &self.scenario_text,
+            loaded: &self.loaded,
+            text: &self.scenario_text,
+            model: &self.model,
+            result: &self.result,
             summary: &self.summary,
-            outputs: &self.outputs,
         };
-        Ok(folder::write(&parts, out)?)
+        Ok(write_folder(&parts, out)?)
     }
 }
 
 /// Loads, checks and simulates a scenario (as `flexarm run`, writing nothing).
 pub fn run(source: &Source, sets: &[String]) -> Result<RunData, Error> {
     let loaded = embed::source::load(source, sets)?;
-    let outputs = loaded.scenario.outputs.clone();
     let o = prepare(loaded)?.simulate(true)?;
     let summary_json = serde_json::to_string_pretty(&o.summary).map_err(|e| Error {
         code: 1,
@@ -107,13 +115,13 @@ pub fn run(source: &Source, sets: &[String]) -> Result<RunData, Error> {
     let failure = folder::failure_message(&o.summary, &o.result.samples);
     Ok(RunData {
         coordinates: o.prepared.resolved.model.coordinate_names(),
-        samples: o.result.samples,
-        states: o.result.states,
-        summary: o.summary,
         summary_json,
-        scenario_text: o.prepared.text,
-        outputs,
         failure,
+        loaded: o.prepared.loaded,
+        scenario_text: o.prepared.text,
+        model: o.prepared.resolved.model,
+        result: o.result,
+        summary: o.summary,
     })
 }
 

@@ -59,8 +59,8 @@ impl RunData {
     /// The state [q, qdot] at each sample (float64, samples x 2 dof).
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let w = 2 * self.0.coordinates.len();
-        let flat: Vec<f64> = self.0.states.iter().flatten().copied().collect();
-        matrix(py, (self.0.states.len(), w, flat))
+        let flat: Vec<f64> = self.0.states().iter().flatten().copied().collect();
+        matrix(py, (self.0.states().len(), w, flat))
     }
 
     /// summary.json as text.
@@ -72,7 +72,7 @@ impl RunData {
     /// The resolved scenario (scenario.toml).
     #[getter]
     fn scenario_text(&self) -> &str {
-        &self.0.scenario_text
+        self.0.scenario_text()
     }
 
     /// Why the simulation failed, or None.

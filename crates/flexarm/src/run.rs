@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use sha2::{Digest, Sha256};
 
 use flexarm_core::integrate::Status;
+use flexarm_core::model::ArmModel;
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::sim::{simulate, InitialFlex, MethodChoice, Sample, SimResult};
 
@@ -25,6 +26,66 @@ pub const SUMMARY: &str = "summary.json";
 pub const SCENARIO: &str = "scenario.toml";
 /// Name of the Parquet time series (with `outputs.format = "parquet"`).
 pub const PARQUET: &str = "timeseries.parquet";
+
+/// What a run folder holds, borrowed from an in-memory run ([`Outcome`] or a front end's
+/// copy of its parts).
+pub struct RunParts<'a> {
+    /// The scenario as read (its `[outputs]`, and the inputs that must not lie in `out`).
+    pub loaded: &'a Loaded,
+    /// The resolved scenario as commented TOML (`scenario.toml`).
+    pub text: &'a str,
+    /// The model it ran (for the animation and the viewer).
+    pub model: &'a ArmModel,
+    /// Samples and states.
+    pub result: &'a SimResult,
+    /// `summary.json`.
+    pub summary: &'a RunSummary,
+}
+
+impl<'a> RunParts<'a> {
+    /// The parts of an in-memory run.
+    pub fn of(o: &'a Outcome) -> Self {
+        Self {
+            loaded: &o.prepared.loaded,
+            text: &o.prepared.text,
+            model: &o.prepared.resolved.model,
+            result: &o.result,
+            summary: &o.summary,
+        }
+    }
+}
+
+/// Writes every file of the run folder of `p` into the staging folder of `folder`.
+fn fill_folder(folder: &OutputFolder, p: &RunParts) -> Result<(), CliError> {
+    let (outputs, samples) = (&p.loaded.scenario.outputs, &p.result.samples);
+    let json = serde_json::to_string_pretty(p.summary)
+        .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
+    folder.write(TIMESERIES, timeseries_csv(samples).as_bytes())?;
+    folder.write(SCENARIO, p.text.as_bytes())?;
+    if outputs.format == "parquet" {
+        let bytes = crate::parquet_out::timeseries_parquet(samples)?;
+        folder.write(PARQUET, &bytes)?;
+    }
+    folder.write(SUMMARY, (json + "\n").as_bytes())?;
+    if outputs.plots {
+        write_plots(folder.staging(), samples, outputs.svg)?;
+    }
+    crate::visuals::write_run_visuals(folder.staging(), outputs, p.model, p.result)
+}
+
+/// Writes the run folder of an in-memory run at `out` (replaced only when complete),
+/// exactly as `flexarm run --out out` writes it, and returns the folder.
+///
+/// A bad `out` (or an input of the run inside it) is bad input (exit code 2, nothing
+/// written); a failed write, exit code 1.
+pub fn write_folder(p: &RunParts, out: &Path) -> Result<PathBuf, CliError> {
+    refuse_inputs_inside(p.loaded, out)?;
+    let folder = OutputFolder::prepare(out)?;
+    fill_folder(&folder, p)?;
+    let target = folder.target().to_path_buf();
+    folder.commit()?;
+    Ok(target)
+}
 
 /// Name of a mode family as the CLI spells it.
 pub fn family_name(f: ModeFamily) -> &'static str {
@@ -364,20 +425,8 @@ pub fn run(req: &RunRequest) -> Result<(), CliError> {
     refuse_inputs_inside(&prepared.loaded, &req.out)?;
     let folder = OutputFolder::prepare(&req.out)?;
     let o = prepared.simulate(req.quiet)?;
-    let (l, s, result) = (&o.prepared.loaded, &o.summary, &o.result);
-    let json = serde_json::to_string_pretty(s)
-        .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
-    folder.write(TIMESERIES, timeseries_csv(&result.samples).as_bytes())?;
-    folder.write(SCENARIO, o.prepared.text.as_bytes())?;
-    if l.scenario.outputs.format == "parquet" {
-        let bytes = crate::parquet_out::timeseries_parquet(&result.samples)?;
-        folder.write(PARQUET, &bytes)?;
-    }
-    folder.write(SUMMARY, (json + "\n").as_bytes())?;
-    if l.scenario.outputs.plots {
-        write_plots(folder.staging(), &result.samples, l.scenario.outputs.svg)?;
-    }
-    crate::visuals::write_run_visuals(folder.staging(), &o)?;
+    let (s, result) = (&o.summary, &o.result);
+    fill_folder(&folder, &RunParts::of(&o))?;
     let out = folder.target().to_path_buf();
     folder.commit()?;
     if !req.quiet {

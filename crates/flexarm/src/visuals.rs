@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
+use flexarm_core::model::ArmModel;
+use flexarm_core::sim::SimResult;
+
 use crate::animation::{run_label, run_scene, write_animation, ANIMATION};
 use crate::error::CliError;
-use crate::run::Outcome;
 use crate::scenario::OutputsSection;
 use crate::viewer::{write_viewer, VIEWER};
 
@@ -20,21 +22,25 @@ pub fn files(outputs: &OutputsSection) -> Vec<String> {
     f
 }
 
-/// Writes `plots/arm.gif` and `view.html` of outcome `o` into `dir`, as its scenario asks.
-pub fn write_run_visuals(dir: &Path, o: &Outcome) -> Result<(), CliError> {
-    let out = &o.prepared.loaded.scenario.outputs;
+/// Writes `plots/arm.gif` and `view.html` of the run `result` of `model` into `dir`, as
+/// `out` asks.
+pub fn write_run_visuals(
+    dir: &Path,
+    out: &OutputsSection,
+    model: &ArmModel,
+    result: &SimResult,
+) -> Result<(), CliError> {
     if !out.animation && !out.viewer {
         return Ok(());
     }
-    let model = &o.prepared.resolved.model;
-    let scene = run_scene(model, &o.result);
+    let scene = run_scene(model, result);
     let label = run_label(model);
     if out.animation {
         write_animation(dir, &scene, &label)?;
     }
     if out.viewer {
         let title = format!("flexarm run: {label}");
-        write_viewer(dir, &title, &scene, &o.result.samples)?;
+        write_viewer(dir, &title, &scene, &result.samples)?;
     }
     Ok(())
 }
