@@ -88,7 +88,11 @@ impl RunData {
 
     /// The time series row by row, in [`columns`] order.
     pub fn table(&self) -> Vec<f64> {
-        self.result.samples.iter().flat_map(|s| s.values()).collect()
+        self.result
+            .samples
+            .iter()
+            .flat_map(|s| s.values())
+            .collect()
     }
 
     /// Writes the run folder `out`, as `flexarm run --out out` does.

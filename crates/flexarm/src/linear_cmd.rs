@@ -9,8 +9,8 @@ use flexarm_core::linear::{self, Inputs, LinearModel, LoopKind, Mode};
 use flexarm_core::model::arm::ArmModel;
 use serde::Serialize;
 
-use crate::scenario::control_build;
 use crate::error::CliError;
+use crate::scenario::control_build;
 use crate::scenario::{self, Loaded};
 
 /// Where and how to linearize (shared by `linearize` and `bode`).

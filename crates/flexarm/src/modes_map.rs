@@ -16,6 +16,10 @@ use crate::linear_cmd::{linearize, loop_kind, write_atomic};
 use crate::plot::{line_charts, Chart, Series};
 use crate::scenario;
 
+/// One point of a map: the first axis's value, the second's (if any), and the
+/// (frequency in Hz, damping ratio) of each mode.
+type MapRow = (f64, Option<f64>, Vec<(f64, f64)>);
+
 /// Most points of a map.
 const MAX_POINTS: usize = 20_000;
 
@@ -42,7 +46,7 @@ pub fn parse_axis(arg: &str) -> Result<Axis, CliError> {
         let [Some(a), Some(b), Some(h)] = p.as_slice() else {
             return Err(bad("a range needs three finite numbers"));
         };
-        if !(*h > 0.0) || b < a {
+        if *h <= 0.0 || b < a {
             return Err(bad("a range needs STEP > 0 and STOP >= START"));
         }
         let n = ((b - a) / h + 1e-9).floor() as usize + 1;
@@ -141,7 +145,7 @@ pub fn run(r: &MapRequest) -> Result<(), CliError> {
             "--map: more than {MAX_POINTS} points"
         )));
     }
-    let mut rows: Vec<(f64, Option<f64>, Vec<(f64, f64)>)> = Vec::new();
+    let mut rows: Vec<MapRow> = Vec::new();
     for &v2 in &second {
         for &v1 in &axes[0].values {
             let mut sets = r.sets.to_vec();

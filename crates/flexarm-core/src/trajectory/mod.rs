@@ -29,8 +29,8 @@
 pub mod bang_bang;
 pub mod quintic;
 pub mod ramp;
-pub mod source;
 pub mod shaper;
+pub mod source;
 
 use std::fmt;
 use std::str::FromStr;
