@@ -249,7 +249,7 @@ fn crate_src(name: &str) -> PathBuf {
 
 /// The layer of each top-level core module; a module may import only lower layers.
 /// `metrics` (pure functions over sampled series) and `names` may import nothing.
-const LAYERS: [(&str, u8); 10] = [
+const LAYERS: [(&str, u8); 11] = [
     ("params", 0),
     ("modes", 1),
     ("model", 2),
@@ -258,6 +258,7 @@ const LAYERS: [(&str, u8); 10] = [
     ("control", 4),
     ("sim", 5),
     ("linear", 6),
+    ("benchmark", 6),
     ("metrics", 0),
     ("names", 0),
 ];

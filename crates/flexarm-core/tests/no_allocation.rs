@@ -1,8 +1,11 @@
 //! The right-hand side allocates nothing: forward dynamics, the state Jacobian and
 //! a closed-loop controller's torques, counted by a global allocator wrapper.
+//!
+//! Only the allocations of the thread under test count: the test harness's own threads
+//! may allocate at any moment (reporting, timing) and would make the count flaky.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use flexarm_core::control::{Actuator, GainChoice, JointController, LawKind};
 use flexarm_core::integrate::OdeSystem;
@@ -15,11 +18,19 @@ use nalgebra::DMatrix;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread so far.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: a thread being torn down has no counter left, and is not under test.
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -32,11 +43,11 @@ static GLOBAL: Counting = Counting;
 
 fn allocations_during(mut f: impl FnMut()) -> usize {
     f(); // warm up: first calls may size scratch space
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     for _ in 0..10 {
         f();
     }
-    ALLOCATIONS.load(Ordering::Relaxed) - before
+    allocations() - before
 }
 
 #[test]

@@ -23,6 +23,10 @@ use std::path::{Path, PathBuf};
 
 use crate::error::CliError;
 
+/// The file that marks a folder as a flexarm output (an existing folder without it is
+/// never replaced).
+pub const MARKER: &str = "summary.json";
+
 /// The three kinds of sibling a run may leave beside `DIR`.
 pub const KINDS: [&str; 3] = ["tmp", "new", "old"];
 
@@ -81,7 +85,7 @@ const OURS: [&str; 4] = [
 /// is empty or holds one of the files only flexarm writes.
 fn looks_like_ours(path: &Path, kind: &str) -> bool {
     if kind != "tmp" {
-        return path.join(crate::output::MARKER).is_file();
+        return path.join(MARKER).is_file();
     }
     let Ok(mut d) = fs::read_dir(path) else {
         return false;

@@ -14,9 +14,7 @@ use crate::error::CliError;
 use crate::out_dir::{self, DirLock};
 use crate::signals;
 
-/// The file that marks a folder as a flexarm output (an existing folder without it is
-/// never replaced).
-pub const MARKER: &str = "summary.json";
+pub use crate::out_dir::MARKER;
 
 /// A run's output folder being written.
 ///

@@ -13,13 +13,19 @@ use crate::viewer::{write_viewer, VIEWER};
 /// The files `outputs` asks for, relative to the run folder.
 pub fn files(outputs: &OutputsSection) -> Vec<String> {
     let mut f = Vec::new();
-    if outputs.animation {
+    if animates(outputs) {
         f.push(ANIMATION.to_string());
     }
     if outputs.viewer {
         f.push(VIEWER.to_string());
     }
     f
+}
+
+/// Whether the run writes `plots/arm.gif`: `outputs.animation`, and the plots folder it
+/// lives in (`outputs.plots = false` writes no `plots/` at all).
+fn animates(outputs: &OutputsSection) -> bool {
+    outputs.animation && outputs.plots
 }
 
 /// Writes `plots/arm.gif` and `view.html` of the run `result` of `model` into `dir`, as
@@ -30,12 +36,12 @@ pub fn write_run_visuals(
     model: &ArmModel,
     result: &SimResult,
 ) -> Result<(), CliError> {
-    if !out.animation && !out.viewer {
+    if !animates(out) && !out.viewer {
         return Ok(());
     }
     let scene = run_scene(model, result);
     let label = run_label(model);
-    if out.animation {
+    if animates(out) {
         write_animation(dir, &scene, &label)?;
     }
     if out.viewer {
