@@ -15,7 +15,8 @@ SCENARIOS = sorted((REPO / "scenarios").glob("*.toml"))
 
 def binary() -> Path:
     """The command line built by `cargo test --release` (or FLEXARM_BIN)."""
-    return Path(os.environ.get("FLEXARM_BIN", REPO / "target" / "release" / "flexarm"))
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    return Path(os.environ.get("FLEXARM_BIN", target / "release" / "flexarm"))
 
 
 @pytest.fixture(scope="session")
