@@ -2,7 +2,7 @@
 //!
 //! Python's conveniences (`flexarm.run`, `flexarm.sweep`, `Run`) live in
 //! `python/flexarm/`; this crate only converts arguments and results between Python and
-//! the flexarm library, all of whose calls are in [`bridge`]. Long calls (runs, sweeps,
+//! the flexarm library, all of whose calls are in `bridge.rs`. Long calls (runs, sweeps,
 //! model builds) release the GIL, and a Rust panic becomes a `SimulationError`.
 
 mod bridge;

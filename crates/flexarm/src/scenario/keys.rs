@@ -361,7 +361,7 @@ pub const KEYS: &[Key] = &[
     },
     Key {
         path: "outputs.animation",
-        doc: "write plots/arm.gif, the arm moving (true or false; real time up to 20 s simulated, faster beyond)",
+        doc: "write plots/arm.gif, the arm moving (true or false; default true for runs up to 20 s simulated, false beyond; real time up to 20 s, faster beyond)",
     },
     Key {
         path: "outputs.viewer",

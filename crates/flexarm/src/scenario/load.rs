@@ -63,6 +63,9 @@ pub fn parse_text(text: &str, label: &str) -> Result<Table, CliError> {
         .map_err(|e| bad(label, format!("malformed TOML: {}", e.to_string().trim())))
 }
 
+/// Longest simulated time (s) for which `outputs.animation` is on by default.
+pub const ANIMATION_DEFAULT_MAX_S: f64 = 20.0;
+
 /// [`load`] of a scenario already read as a table `user` (the keys of a scenario file):
 /// `label` names it in errors, a relative `control.torque_table` is taken from `dir`.
 pub fn load_table(
@@ -105,6 +108,9 @@ pub fn load_table(
     if let Some(Value::Table(init)) = table.get_mut("initial") {
         init.remove("joints_deg");
     }
+    if let Some(Value::Table(out)) = table.get_mut("outputs") {
+        out.remove("animation"); // its default depends on the run's length, below
+    }
     merge(&mut table, user, "").map_err(|e| bad(&label, e))?;
     for (s, t) in &overlays {
         merge(&mut table, t, "").map_err(|e| bad(&format!("--set {s}"), e))?;
@@ -115,6 +121,14 @@ pub fn load_table(
         .cloned();
     if let (Some(Value::Table(init)), Some(start)) = (table.get_mut("initial"), start) {
         init.entry("joints_deg").or_insert(start);
+    }
+    let end_time = table
+        .get("simulation")
+        .and_then(|t| t.get("end_time"))
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
+    if let (Some(Value::Table(out)), Some(end)) = (table.get_mut("outputs"), end_time) {
+        out.entry("animation")
+            .or_insert(Value::Boolean(end <= ANIMATION_DEFAULT_MAX_S));
     }
     let mut scenario = Scenario::deserialize(Value::Table(table))
         .map_err(|e| bad(&label, e.to_string().trim()))?;
@@ -134,4 +148,31 @@ pub fn load_table(
         label,
         set_keys,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{load, ANIMATION_DEFAULT_MAX_S};
+
+    fn animation(sets: &[&str]) -> bool {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        load(None, &sets).unwrap().scenario.outputs.animation
+    }
+
+    #[test]
+    fn the_animation_is_on_by_default_only_for_runs_up_to_20_s() {
+        assert_eq!(ANIMATION_DEFAULT_MAX_S, 20.0);
+        assert!(animation(&[]), "the 4 s default job animates");
+        assert!(animation(&["simulation.end_time=20"]));
+        assert!(!animation(&["simulation.end_time=20.5"]));
+        assert!(
+            !animation(&["simulation.end_time=30"]),
+            "an integer end time counts too"
+        );
+        assert!(animation(&[
+            "simulation.end_time=30",
+            "outputs.animation=true"
+        ]));
+        assert!(!animation(&["outputs.animation=false"]));
+    }
 }

@@ -18,7 +18,7 @@ mod schema_run;
 pub use build::{build, build_model, Resolved};
 pub use default_text::{commented, default_scenario_text};
 pub use keys::KEYS;
-pub use load::{load, load_table, parse_text, Loaded};
+pub use load::{load, load_table, parse_text, Loaded, ANIMATION_DEFAULT_MAX_S};
 pub use schema_arm::{
     ArmSections, HubSection, LinkSection, ModelSection, MotorSection, PayloadSection,
 };

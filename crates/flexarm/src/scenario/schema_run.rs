@@ -110,7 +110,8 @@ pub struct OutputsSection {
     /// `outputs.svg`: also write each plot as `plots/*.svg` (needs `outputs.plots`). Default false.
     pub svg: bool,
     /// `outputs.animation`: write `plots/arm.gif`, the arm moving (real time for runs up
-    /// to 20 s simulated, faster beyond). Default true.
+    /// to 20 s simulated, faster beyond). Default: true for runs up to 20 s simulated
+    /// ([`super::ANIMATION_DEFAULT_MAX_S`]), false beyond.
     pub animation: bool,
     /// `outputs.viewer`: write `view.html`, the interactive 3-D viewer with time plots.
     /// Default true.
