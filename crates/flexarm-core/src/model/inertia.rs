@@ -8,7 +8,7 @@
 
 use nalgebra::Matrix3;
 
-use super::kinematics::MAX_OBJECTS;
+use super::kinematics::{FRAME_HOUSING, FRAME_PAYLOAD, MAX_OBJECTS};
 use super::spec::MAX_MODES;
 
 /// Largest number of generalized coordinates: two joints and four fields.
@@ -45,6 +45,18 @@ pub struct ElasticData {
 }
 
 impl MassData {
+    /// The rigid bodies that rotate: (frame index, inertia tensor about the body's
+    /// reference point in that frame's axes, kg m^2) of the joint-2 housing (J_h2 about
+    /// its x axis) and of the payload (its full tensor about its CG).
+    pub fn rigid_bodies(&self) -> [(usize, Matrix3<f64>); 2] {
+        let mut housing = Matrix3::zeros();
+        housing[(0, 0)] = self.housing_inertia;
+        [
+            (FRAME_HOUSING, housing),
+            (FRAME_PAYLOAD, self.payload_inertia),
+        ]
+    }
+
     /// Gram matrix of a uniform rigid link (no bending modes): `rhoA [[l, l^2/2], [l^2/2, l^3/3]]`.
     pub fn rigid_link_gram(rho_a: f64, length: f64) -> [[f64; MAX_OBJECTS]; MAX_OBJECTS] {
         let mut g = [[0.0; MAX_OBJECTS]; MAX_OBJECTS];

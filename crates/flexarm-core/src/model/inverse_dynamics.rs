@@ -12,7 +12,7 @@
 use nalgebra::Vector3;
 
 use super::inertia::{ElasticData, MassData};
-use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
+use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2};
 use super::mass_bias::Terms;
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES;
@@ -82,12 +82,7 @@ pub fn inverse_dynamics<S: Real>(
     }
 
     // Rigid rotations: Omega_j . (I Omegadot + Omega x I Omega).
-    let mut housing = nalgebra::Matrix3::zeros();
-    housing[(0, 0)] = md.housing_inertia;
-    for (f, inertia) in [
-        (FRAME_HOUSING, housing),
-        (FRAME_PAYLOAD, md.payload_inertia),
-    ] {
+    for (f, inertia) in md.rigid_bodies() {
         let i_s = inertia.map(c::<S>);
         let w = motion.velocity.omega[f];
         let euler = i_s * acc.omega[f] + w.cross(&(i_s * w));

@@ -23,9 +23,7 @@ use num_dual::Dual2;
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::PoseTangent;
-use super::kinematics::{
-    Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS,
-};
+use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES;
 
@@ -189,12 +187,7 @@ fn assemble<S: Real>(
     }
 
     // Rigid rotations: housing about its x axis, payload with its full tensor.
-    let mut housing = nalgebra::Matrix3::zeros();
-    housing[(0, 0)] = md.housing_inertia;
-    for (f, inertia) in [
-        (FRAME_HOUSING, housing),
-        (FRAME_PAYLOAD, md.payload_inertia),
-    ] {
+    for (f, inertia) in md.rigid_bodies() {
         let i_s = inertia.map(c::<S>);
         let w = rates.velocity.omega[f];
         let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
