@@ -96,16 +96,16 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
         return Ok(finish(report));
     }
 
+    let mut d = Drive {
+        t_out,
+        max_step: options.max_step,
+        max_steps: options.max_steps,
+        h_min,
+        sink,
+        next: 1,
+        t_last: t0,
+    };
     if let Some(solver) = ExplicitPair::of(method) {
-        let mut d = Drive {
-            t_out,
-            max_step: options.max_step,
-            max_steps: options.max_steps,
-            h_min,
-            sink,
-            next: 1,
-            t_last: t0,
-        };
         let outcome = catch_unwind(AssertUnwindSafe(|| solver.run(system, x0, options, &mut d)));
         let (status, stats) = match outcome {
             Ok(pair) => pair,
@@ -138,15 +138,6 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
     problem.ode_options.min_timestep = h_min;
     problem.ode_options.max_number_timesteps = usize::MAX;
 
-    let mut d = Drive {
-        t_out,
-        max_step: options.max_step,
-        max_steps: options.max_steps,
-        h_min,
-        sink,
-        next: 1,
-        t_last: t0,
-    };
     let first_step = |h_est: f64| {
         let h = options.initial_step.unwrap_or(h_est);
         let h = if h.is_finite() && h > 0.0 {
