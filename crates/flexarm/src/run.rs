@@ -69,7 +69,7 @@ fn fill_folder(folder: &OutputFolder, p: &RunParts) -> Result<(), CliError> {
     }
     folder.write(SUMMARY, (json + "\n").as_bytes())?;
     if outputs.plots {
-        write_plots(folder.staging(), samples, outputs.svg)?;
+        write_plots(folder.staging(), samples, outputs.svg, p.model.spec.links)?;
     }
     crate::visuals::write_run_visuals(folder.staging(), outputs, p.model, p.result)
 }
