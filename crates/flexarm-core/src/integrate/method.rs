@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// The integration methods: four from diffsol 0.19, a high-order explicit pair from
+/// The integration methods: four from diffsol 0.19, two high-order explicit pairs from
 /// differential-equations 0.7.
 ///
 /// | name       | solver                | order        | stability                     |
@@ -13,6 +13,7 @@ use std::str::FromStr;
 /// | `trbdf2`   | TR-BDF2               | 2 (emb. 3)   | L-stable                      |
 /// | `rk`       | Tsitouras 5(4) (ERK)  | 5 (emb. 4)   | explicit: not for stiff modes |
 /// | `vern8`    | Verner 8(7), 13 stages| 8 (emb. 7)   | explicit                      |
+/// | `vern9`    | Verner 9(8), 16 stages| 9 (emb. 8)   | explicit                      |
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
@@ -28,22 +29,30 @@ pub enum Method {
     /// step is limited by stability to about `3.5 / |lambda_max|` on stiff problems.
     Tsit45,
     /// Verner's 8(7) pair with 13 stages and an order-8 continuous extension (8 more stages
-    /// per accepted step). From the `differential-equations` crate (`rkv878e`).
+    /// per accepted step). From the `differential-equations` crate (`rkv878e`). Its weights
+    /// reach 1.5e4, so in double precision its order conditions 2 and 3 are off by 1.1e-10 and
+    /// 1.8e-11: below `h * omega` of about 0.3 it behaves as a second-order method, and at
+    /// `rtol` below about 1e-8 it needs far more steps than its order promises (use `vern9`).
     Vern8,
+    /// Verner's 9(8) pair with 16 stages and an order-8 continuous extension (5 more stages per
+    /// accepted step). From the `differential-equations` crate (`rkv988e`); weights below 1 in
+    /// size, order conditions met to 1e-16.
+    Vern9,
 }
 
 impl Method {
     /// All methods, in the order of [`Method::NAMES`].
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
         Method::Tsit45,
         Method::Vern8,
+        Method::Vern9,
     ];
 
     /// The accepted names, in the order of [`Method::ALL`].
-    pub const NAMES: [&'static str; 5] = ["bdf", "esdirk34", "trbdf2", "rk", "vern8"];
+    pub const NAMES: [&'static str; 6] = ["bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9"];
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -53,12 +62,13 @@ impl Method {
             Method::TrBdf2 => "trbdf2",
             Method::Tsit45 => "rk",
             Method::Vern8 => "vern8",
+            Method::Vern9 => "vern9",
         }
     }
 
     /// True for the methods that solve a nonlinear system per step and use the Jacobian.
     pub fn is_implicit(self) -> bool {
-        !matches!(self, Method::Tsit45 | Method::Vern8)
+        !matches!(self, Method::Tsit45 | Method::Vern8 | Method::Vern9)
     }
 
     /// Classical order of the propagated solution (the maximum order for BDF).
@@ -69,6 +79,7 @@ impl Method {
             Method::TrBdf2 => 2,
             Method::Tsit45 => 5,
             Method::Vern8 => 8,
+            Method::Vern9 => 9,
         }
     }
 }
@@ -105,8 +116,8 @@ crate::names::serde_by_name!(Method, &Method::NAMES);
 impl FromStr for Method {
     type Err = ParseMethodError;
 
-    /// Parses one of `bdf`, `esdirk34`, `trbdf2`, `rk`, `vern8` (ASCII case-insensitive, surrounding
-    /// whitespace ignored).
+    /// Parses one of [`Method::NAMES`] (ASCII case-insensitive, surrounding whitespace
+    /// ignored).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let key = s.trim().to_ascii_lowercase();
         Method::ALL

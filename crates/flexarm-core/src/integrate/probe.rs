@@ -51,7 +51,7 @@ impl ProbeCosts {
         let step = match method {
             Method::Bdf => self.step_bdf,
             Method::Esdirk34 | Method::TrBdf2 => self.step_sdirk,
-            Method::Tsit45 | Method::Vern8 => self.step_explicit,
+            Method::Tsit45 | Method::Vern8 | Method::Vern9 => self.step_explicit,
         };
         s.rhs_evals as f64
             + self.jacobian * s.jacobian_evals as f64

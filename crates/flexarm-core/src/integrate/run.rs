@@ -196,12 +196,14 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 #[derive(Clone, Copy)]
 enum ExplicitPair {
     Vern8,
+    Vern9,
 }
 
 impl ExplicitPair {
     fn of(method: Method) -> Option<Self> {
         match method {
             Method::Vern8 => Some(Self::Vern8),
+            Method::Vern9 => Some(Self::Vern9),
             _ => None,
         }
     }
@@ -235,6 +237,11 @@ impl ExplicitPair {
             Self::Vern8 => {
                 let s =
                     configure!(DeErk::<Ordinary, Adaptive, f64, Vec<f64>, 8, 13, 21>::rkv878e());
+                drive_erk(s, system, x0, d)
+            }
+            Self::Vern9 => {
+                let s =
+                    configure!(DeErk::<Ordinary, Adaptive, f64, Vec<f64>, 9, 16, 21>::rkv988e());
                 drive_erk(s, system, x0, d)
             }
         }
@@ -282,7 +289,7 @@ fn dispatch<S: OdeSystem + ?Sized>(
             *state.as_mut().h = first_step(state.as_ref().h);
             go!(problem.explicit_rk_solver(state, tableau))
         }
-        Method::Vern8 => Err(format!("{method} is not a diffsol method")),
+        Method::Vern8 | Method::Vern9 => Err(format!("{method} is not a diffsol method")),
     }
 }
 

@@ -2,6 +2,7 @@
 mod accuracy;
 mod api;
 mod failure;
+mod high_order;
 mod measure;
 mod problems;
 mod snapshot;
