@@ -1,12 +1,16 @@
-//! The step loop for the high-order explicit Runge-Kutta pair of the `differential-equations`
-//! crate (Verner 8(7)), with the same output, statistics and failure semantics as the diffsol
-//! loop (`diffsol_driver.rs`).
+//! The step loop for the methods of the `differential-equations` crate (the Verner pairs and
+//! Radau IIA), with the same output, statistics and failure semantics as the diffsol loop
+//! (`diffsol_driver.rs`).
 //!
 //! * **Steps**: `OrdinaryNumericalMethod::step` makes one attempt; a rejected attempt leaves
-//!   the state and shrinks `h`, and is counted in `rejected_steps`.
+//!   the state and shrinks `h`, and is counted in `rejected_steps` (for Radau IIA this includes
+//!   Newton failures: the crate does not tell them apart).
+//! * **Counts**: RHS calls are counted in [`Counted`]; Jacobians, LU factorizations and Newton
+//!   iterations are the sums of the `Evals` that every `step` returns.
 //! * **Output**: every requested time inside the step just taken is read from the method's
-//!   own continuous extension (`Interpolation::interpolate`, order 8). The crate computes the
-//!   8 extra stages of the extension on every accepted step; they are counted in `rhs_evals`.
+//!   own continuous extension (`Interpolation::interpolate`: order 8 for the Verner pairs, the
+//!   collocation polynomial for Radau IIA). The crate computes the extra stages of the Verner
+//!   extensions on every accepted step; they are counted in `rhs_evals`.
 //! * **Stop time**: the step is shortened to land exactly on the last output time.
 //! * **Max step**: the crate's `h_max`.
 //! * **Stiffness test**: the crate raises `Stiffness` after 100 rejected attempts in a row;
@@ -14,12 +18,15 @@
 //! * **Failure**: a crate error, a step below `h_min`, a non-finite state, an
 //!   `OdeSystem::check` error or `max_steps` reached end the loop with `Status::Failed`.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell, RefMut};
+
+use nalgebra::DMatrix;
 
 use differential_equations::error::Error;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::ode::{OrdinaryNumericalMethod, ODE};
 use differential_equations::status::Status as DeStatus;
+use differential_equations::traits::State;
 
 use super::diffsol_driver::Drive;
 use super::solution::Status;
@@ -30,6 +37,8 @@ use super::system::OdeSystem;
 pub(crate) struct Counted<'s, S: OdeSystem + ?Sized> {
     system: &'s S,
     pub rhs: Cell<usize>,
+    /// The system's Jacobian before it is copied into the crate's matrix (sized on first use).
+    jacobian: RefCell<DMatrix<f64>>,
 }
 
 impl<'s, S: OdeSystem + ?Sized> Counted<'s, S> {
@@ -37,19 +46,39 @@ impl<'s, S: OdeSystem + ?Sized> Counted<'s, S> {
         Self {
             system,
             rhs: Cell::new(0),
+            jacobian: RefCell::new(DMatrix::zeros(0, 0)),
         }
+    }
+
+    /// The wrapped system.
+    pub fn system(&self) -> &'s S {
+        self.system
+    }
+
+    /// Counts one right-hand-side call.
+    pub fn count_rhs(&self) {
+        self.rhs.set(self.rhs.get() + 1);
+    }
+
+    /// The `n x n` Jacobian buffer (allocated on the first call only).
+    pub fn jacobian_buffer(&self, n: usize) -> RefMut<'_, DMatrix<f64>> {
+        let mut m = self.jacobian.borrow_mut();
+        if m.shape() != (n, n) {
+            *m = DMatrix::zeros(n, n);
+        }
+        m
     }
 }
 
 impl<S: OdeSystem + ?Sized> ODE<f64, Vec<f64>> for Counted<'_, S> {
     fn diff(&self, t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
-        self.rhs.set(self.rhs.get() + 1);
+        self.count_rhs();
         self.system.rhs(t, y, dydt);
     }
 }
 
 /// A crate error in words (its `Display` needs a displayable state).
-fn describe(e: &Error<f64, Vec<f64>>) -> String {
+fn describe<Y: State<f64>>(e: &Error<f64, Y>) -> String {
     match e {
         Error::BadInput { msg } => format!("bad input: {msg}"),
         Error::MaxSteps { t, .. } => format!("step limit of the method reached at t = {t} s"),
@@ -57,28 +86,31 @@ fn describe(e: &Error<f64, Vec<f64>>) -> String {
         Error::Stiffness { t, .. } => {
             format!("100 rejected steps in a row (stiffness) at t = {t} s")
         }
+        Error::LinearAlgebra { t, msg, .. } => format!("linear algebra at t = {t} s: {msg}"),
         other => format!("{other:?}"),
     }
 }
 
 /// Runs `solver` (configured with tolerances and `h_max`) from `(t_out[0], x0)` to the last
 /// output time. Returns the status and the counts (no wall time).
-pub(crate) fn drive_erk<S, M>(
+pub(crate) fn drive_de<S, Y, M>(
     mut solver: M,
     system: &S,
-    x0: &[f64],
+    x0: Y,
     d: &mut Drive<'_, '_>,
 ) -> (Status, SolverStats)
 where
     S: OdeSystem + ?Sized,
-    M: OrdinaryNumericalMethod<f64, Vec<f64>> + Interpolation<f64, Vec<f64>>,
+    Y: State<f64> + AsRef<[f64]>,
+    for<'s> Counted<'s, S>: ODE<f64, Y>,
+    M: OrdinaryNumericalMethod<f64, Y> + Interpolation<f64, Y>,
 {
     let ode = Counted::new(system);
     let mut stats = SolverStats::default();
     let (t0, t_end) = (d.t_out[0], d.t_out[d.t_out.len() - 1]);
     let failed = |time: f64, reason: String| Status::Failed { time, reason };
     let status = 'run: {
-        if let Err(e) = solver.init(&ode, t0, t_end, &x0.to_vec()) {
+        if let Err(e) = solver.init(&ode, t0, t_end, &x0) {
             break 'run failed(t0, format!("solver setup failed: {}", describe(&e)));
         }
         // the end is reached when what is left is below a few ulps of t_end
@@ -100,7 +132,11 @@ where
             }
             let h_try = solver.h();
             match solver.step(&ode) {
-                Ok(_) => {}
+                Ok(e) => {
+                    stats.jacobian_evals += e.jacobian;
+                    stats.lu_factorizations += e.decompositions;
+                    stats.newton_iterations += e.newton;
+                }
                 Err(e) => {
                     break 'run failed(t, format!("solver error at t = {t} s: {}", describe(&e)))
                 }
@@ -126,7 +162,7 @@ where
                 continue;
             }
             let t_new = solver.t();
-            if let Some(i) = solver.y().iter().position(|v| !v.is_finite()) {
+            if let Some(i) = solver.y().as_ref().iter().position(|v| !v.is_finite()) {
                 // the crate accepts a step whose error estimate is NaN: undo it (restart from
                 // the last good state) and retry with a quarter of the step, like a rejection
                 let h_retry = 0.25 * h_try;
@@ -145,8 +181,7 @@ where
                 continue;
             }
             stats.steps += 1;
-            let y = solver.y();
-            if let Err(msg) = system.check(t_new, y) {
+            if let Err(msg) = system.check(t_new, solver.y().as_ref()) {
                 break 'run failed(
                     t_new,
                     format!("system check failed at t = {t_new} s: {msg}"),
@@ -157,7 +192,7 @@ where
             while d.next < d.t_out.len() && (d.t_out[d.next] <= t_new || at_end) {
                 let ts = d.t_out[d.next];
                 let flow = if ts >= t_new {
-                    (d.sink)(ts, solver.y())
+                    (d.sink)(ts, solver.y().as_ref())
                 } else {
                     let x = match solver.interpolate(ts) {
                         Ok(x) => x,
@@ -168,13 +203,13 @@ where
                             )
                         }
                     };
-                    if x.iter().any(|v| !v.is_finite()) {
+                    if x.as_ref().iter().any(|v| !v.is_finite()) {
                         break 'run failed(
                             t_new,
                             format!("interpolated state at t = {ts} s is non-finite"),
                         );
                     }
-                    (d.sink)(ts, &x)
+                    (d.sink)(ts, x.as_ref())
                 };
                 d.next += 1;
                 if flow.is_break() {

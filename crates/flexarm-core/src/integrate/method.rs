@@ -3,8 +3,8 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// The integration methods: four from diffsol 0.19, two high-order explicit pairs from
-/// differential-equations 0.7.
+/// The integration methods: four from diffsol 0.19, two high-order explicit pairs and Radau
+/// IIA from differential-equations 0.7.
 ///
 /// | name       | solver                | order        | stability                     |
 /// |------------|-----------------------|--------------|-------------------------------|
@@ -14,6 +14,7 @@ use std::str::FromStr;
 /// | `rk`       | Tsitouras 5(4) (ERK)  | 5 (emb. 4)   | explicit: not for stiff modes |
 /// | `vern8`    | Verner 8(7), 13 stages| 8 (emb. 7)   | explicit                      |
 /// | `vern9`    | Verner 9(8), 16 stages| 9 (emb. 8)   | explicit                      |
+/// | `radau5`   | Radau IIA, 3 stages   | 5 (emb. 3)   | L-stable                      |
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
@@ -38,21 +39,29 @@ pub enum Method {
     /// accepted step). From the `differential-equations` crate (`rkv988e`); weights below 1 in
     /// size, order conditions met to 1e-16.
     Vern9,
+    /// Radau IIA of order 5 (3-stage collocation), Hairer and Wanner's RADAU5 algorithm as
+    /// ported by the `differential-equations` crate: simplified Newton with the exact Jacobian
+    /// ([`super::OdeSystem::jacobian`]), one real and one complex LU per factorization,
+    /// dense output from the collocation polynomial. L-stable, stiffly accurate.
+    Radau5,
 }
 
 impl Method {
     /// All methods, in the order of [`Method::NAMES`].
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
         Method::Tsit45,
         Method::Vern8,
         Method::Vern9,
+        Method::Radau5,
     ];
 
     /// The accepted names, in the order of [`Method::ALL`].
-    pub const NAMES: [&'static str; 6] = ["bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9"];
+    pub const NAMES: [&'static str; 7] = [
+        "bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9", "radau5",
+    ];
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -63,6 +72,7 @@ impl Method {
             Method::Tsit45 => "rk",
             Method::Vern8 => "vern8",
             Method::Vern9 => "vern9",
+            Method::Radau5 => "radau5",
         }
     }
 
@@ -80,6 +90,7 @@ impl Method {
             Method::Tsit45 => 5,
             Method::Vern8 => 8,
             Method::Vern9 => 9,
+            Method::Radau5 => 5,
         }
     }
 }

@@ -31,6 +31,7 @@ mod erk_driver;
 mod method;
 mod options;
 mod probe;
+mod radau_state;
 mod run;
 mod solution;
 mod stats;

@@ -50,7 +50,7 @@ impl ProbeCosts {
     pub fn work(&self, method: Method, s: &SolverStats) -> f64 {
         let step = match method {
             Method::Bdf => self.step_bdf,
-            Method::Esdirk34 | Method::TrBdf2 => self.step_sdirk,
+            Method::Esdirk34 | Method::TrBdf2 | Method::Radau5 => self.step_sdirk,
             Method::Tsit45 | Method::Vern8 | Method::Vern9 => self.step_explicit,
         };
         s.rhs_evals as f64

@@ -7,12 +7,15 @@ use std::time::Instant;
 use diffsol::{NalgebraLU, OdeBuilder, OdeSolverMethod, OdeSolverProblem, OdeSolverState, Tableau};
 
 use differential_equations::methods::{Adaptive, ExplicitRungeKutta as DeErk, Ordinary};
+use differential_equations::methods::{ImplicitRungeKutta, Radau};
+use differential_equations::tolerance::Tolerance;
 
 use super::diffsol_driver::{drive, Drive, Sink};
 use super::equations::{Equations, M};
-use super::erk_driver::drive_erk;
+use super::erk_driver::drive_de;
 use super::method::Method;
 use super::options::SolverOptions;
+use super::radau_state::{RunDim, RunVec};
 use super::solution::{IntegrateError, RunReport, Status};
 use super::stats::SolverStats;
 use super::system::OdeSystem;
@@ -105,7 +108,7 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
         next: 1,
         t_last: t0,
     };
-    if let Some(solver) = ExplicitPair::of(method) {
+    if let Some(solver) = DeMethod::of(method) {
         let outcome = catch_unwind(AssertUnwindSafe(|| solver.run(system, x0, options, &mut d)));
         let (status, stats) = match outcome {
             Ok(pair) => pair,
@@ -194,16 +197,18 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// The methods from the `differential-equations` crate.
 #[derive(Clone, Copy)]
-enum ExplicitPair {
+enum DeMethod {
     Vern8,
     Vern9,
+    Radau5,
 }
 
-impl ExplicitPair {
+impl DeMethod {
     fn of(method: Method) -> Option<Self> {
         match method {
             Method::Vern8 => Some(Self::Vern8),
             Method::Vern9 => Some(Self::Vern9),
+            Method::Radau5 => Some(Self::Radau5),
             _ => None,
         }
     }
@@ -237,12 +242,25 @@ impl ExplicitPair {
             Self::Vern8 => {
                 let s =
                     configure!(DeErk::<Ordinary, Adaptive, f64, Vec<f64>, 8, 13, 21>::rkv878e());
-                drive_erk(s, system, x0, d)
+                drive_de(s, system, x0.to_vec(), d)
             }
             Self::Vern9 => {
                 let s =
                     configure!(DeErk::<Ordinary, Adaptive, f64, Vec<f64>, 9, 16, 21>::rkv988e());
-                drive_erk(s, system, x0, d)
+                drive_de(s, system, x0.to_vec(), d)
+            }
+            Self::Radau5 => {
+                // the solver's work vectors are sized by `RunVec::zeros()` (radau_state.rs),
+                // and a scalar tolerance would be transformed once per component by the crate
+                let n = x0.len();
+                let _dim = RunDim::set(n);
+                let s = ImplicitRungeKutta::<Ordinary, Radau, f64, RunVec, 5, 3, 3>::radau5()
+                    .rtol(Tolerance::Vector(vec![options.rtol; n]))
+                    .atol(Tolerance::Vector(vec![options.atol; n]))
+                    .h0(h0)
+                    .h_max(h_max)
+                    .max_steps(usize::MAX);
+                drive_de(s, system, RunVec(x0.to_vec()), d)
             }
         }
     }
@@ -289,7 +307,9 @@ fn dispatch<S: OdeSystem + ?Sized>(
             *state.as_mut().h = first_step(state.as_ref().h);
             go!(problem.explicit_rk_solver(state, tableau))
         }
-        Method::Vern8 | Method::Vern9 => Err(format!("{method} is not a diffsol method")),
+        Method::Vern8 | Method::Vern9 | Method::Radau5 => {
+            Err(format!("{method} is not a diffsol method"))
+        }
     }
 }
 

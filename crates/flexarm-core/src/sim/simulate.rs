@@ -27,8 +27,9 @@ pub enum MethodChoice {
 
 impl MethodChoice {
     /// `auto` and the names of [`Method::NAMES`].
-    pub const NAMES: [&'static str; 7] =
-        ["auto", "bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9"];
+    pub const NAMES: [&'static str; 8] = [
+        "auto", "bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9", "radau5",
+    ];
 
     /// The choice's name.
     pub fn name(self) -> &'static str {

@@ -8,7 +8,12 @@ fn robertson_reaches_the_reference_at_t40() {
     let opts = SolverOptions::with_tolerances(1e-6, 1e-10);
     let t = [0.0, 40.0];
     let mut implicit_steps = 0;
-    for m in [Method::Bdf, Method::Esdirk34, Method::TrBdf2] {
+    for m in [
+        Method::Bdf,
+        Method::Esdirk34,
+        Method::TrBdf2,
+        Method::Radau5,
+    ] {
         let s = integrate(&Robertson, m, &[1.0, 0.0, 0.0], &t, &opts).unwrap();
         assert!(s.status.is_complete(), "{m}: {:?}", s.status);
         let y = s.states.last().unwrap();
