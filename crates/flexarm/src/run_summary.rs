@@ -116,7 +116,7 @@ pub struct SimulationSummary {
 /// Integrator choice and tolerances.
 #[derive(Serialize, Debug)]
 pub struct SolverSummary {
-    /// Method as requested: auto, bdf, esdirk34, trbdf2, rk, vern8.
+    /// Method as requested: auto, bdf, esdirk34, trbdf2, rk, vern8, vern9, radau5.
     pub method_requested: String,
     /// Method actually used (what `auto` resolved to).
     pub method: String,

@@ -460,3 +460,46 @@ fn svg_plots_are_written_when_asked() {
         .iter()
         .any(|f| f == "plots/joints.svg"));
 }
+
+/// The differential-equations methods run the default job by name, and the summary names them;
+/// the state after 0.1 s agrees with esdirk34's to well inside the tolerances' reach.
+#[test]
+fn default_job_runs_with_vern9_and_radau5() {
+    let dir = TempDir::new().unwrap();
+    let last_row = |method: &str| {
+        let out = flexarm(dir.path())
+            .args(["run", "--quiet", "--out", method])
+            .args(["--set", "simulation.end_time=0.1"])
+            .args(["--set", &format!("simulation.method={method}")])
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{method}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let d = dir.path().join(method);
+        let s = read_json(&d.join("summary.json"));
+        assert_eq!(s["solver"]["method"], method);
+        let csv = fs::read_to_string(d.join("timeseries.csv")).unwrap();
+        let last = csv
+            .lines()
+            .rfind(|l| !l.starts_with('#'))
+            .unwrap()
+            .to_string();
+        last.split(',')
+            .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
+            .collect::<Vec<f64>>()
+    };
+    let reference = last_row("esdirk34");
+    for method in ["vern9", "radau5"] {
+        let row = last_row(method);
+        assert_eq!(row.len(), reference.len());
+        // t, theta1, theta2 (rad): the joints agree to 1e-5 rad at rtol 1e-6
+        for k in 0..3 {
+            let d = (row[k] - reference[k]).abs();
+            assert!(d < 1e-5, "{method}: column {k} differs by {d:e}");
+        }
+    }
+}

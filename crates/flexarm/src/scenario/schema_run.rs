@@ -102,8 +102,9 @@ pub struct SimulationSection {
     pub end_time: f64,
     /// `simulation.output_dt`: output sample interval (s, > 0, <= end_time). Default 0.002.
     pub output_dt: f64,
-    /// `simulation.method`: auto, bdf, esdirk34, trbdf2 (stiff) or rk, vern8 (explicit); auto
-    /// probes rk, bdf and esdirk34 on the first steps and keeps the cheapest. Default `auto`.
+    /// `simulation.method`: auto, bdf, esdirk34, trbdf2, radau5 (stiff) or rk, vern8, vern9
+    /// (explicit); auto probes rk, bdf and esdirk34 on the first steps and keeps the cheapest.
+    /// Default `auto`.
     pub method: String,
     /// `simulation.rtol`: relative tolerance (1e-13 <= rtol < 1). Default 1e-6.
     pub rtol: f64,
