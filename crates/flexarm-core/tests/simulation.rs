@@ -189,6 +189,8 @@ fn stiff_and_explicit_methods_agree_and_converge() {
         Method::Esdirk34,
         Method::TrBdf2,
         Method::Tsit45,
+        Method::Vern9,
+        Method::Radau5,
     ] {
         let a = go(m, rtol, atol);
         let b = go(m, rtol / 2.0, atol / 2.0);
@@ -196,7 +198,7 @@ fn stiff_and_explicit_methods_agree_and_converge() {
         let change = worst(&a, &b);
         println!("{m}: outputs within {err:.1} x the tolerance of the reference; halving the tolerance changes them by {change:.1} x");
         // Local error control bounds the global error only up to a factor; measured here:
-        // bdf 18, esdirk34 30, trbdf2 (second order) 262, rk 1.8.
+        // bdf 18, esdirk34 30, trbdf2 (second order) 262, rk 1.8; vern9 below 0.05, radau5 1.4.
         assert!(err < 400.0, "{m}: error {err} x tolerance");
         // Convergence: the change on halving is bounded by the error the run had.
         assert!(
