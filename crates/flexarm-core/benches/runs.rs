@@ -39,7 +39,11 @@ fn bench(c: &mut Criterion) {
             .chain(Method::ALL.into_iter().map(MethodChoice::Fixed))
             // the L-stable one-step methods need minutes at rtol 1e-10 on the fall
             .filter(|c| {
-                rtol >= 1e-6 || !matches!(c, MethodChoice::Fixed(Method::Esdirk34 | Method::TrBdf2))
+                rtol >= 1e-6
+                    || !matches!(
+                        c,
+                        MethodChoice::Fixed(Method::Esdirk34 | Method::TrBdf2 | Method::Radau5)
+                    )
             });
         for choice in choices {
             let opts = SimOptions {
