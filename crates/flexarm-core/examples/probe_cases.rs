@@ -1,65 +1,68 @@
-//! The `auto` probe on every case of the benchmark set: each candidate's rate (simulated
-//! seconds per unit of counted work) for a few probe lengths, and the probe's own work.
-//! `cargo run --release -p flexarm-core --example probe_cases [-- K...]`
+//! The `auto` probe on every case of the benchmark set: what each candidate measured (rate
+//! in simulated seconds per unit of counted work, its probe work, whether it was dropped),
+//! the pick, and the probe's work and wall time against the former probe (each of `rk`,
+//! `bdf`, `esdirk34` run twice from t0, to 150 and to 300 steps), timed back to back.
+//! `cargo run --release -p flexarm-core --example probe_cases [-- --quick]`
+use std::time::Instant;
+
 use flexarm_core::benchmark::cases::cases;
-use flexarm_core::integrate::{integrate, probe, ProbeCosts};
-use flexarm_core::sim::{auto_probe_costs, ArmSystem, AUTO_CANDIDATES};
+use flexarm_core::integrate::{integrate, Method, SolverOptions};
+use flexarm_core::sim::{auto_method_probe, auto_probe_costs, ArmSystem, AUTO_PROBE_STEPS};
 
 fn main() {
-    let ks: Vec<usize> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse().unwrap())
-        .collect();
-    let ks = if ks.is_empty() { vec![150, 50] } else { ks };
-    for c in cases(false) {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let (mut old_sum, mut new_sum) = (0.0, 0.0);
+    for c in cases(quick) {
         let system = ArmSystem::new(&c.model.dynamics, c.controller.as_ref());
         let x0: Vec<f64> = c.init.q.iter().chain(&c.init.qd).copied().collect();
-        let costs: ProbeCosts = auto_probe_costs(c.model.dof());
+        let costs = auto_probe_costs(c.model.dof());
         let span = [0.0, c.options.end_time];
-        for &k in &ks {
-            let r = probe(
-                &system,
-                &AUTO_CANDIDATES,
-                &x0,
-                span,
-                &c.options.solver,
-                k,
-                &costs,
-            );
-            c.controller.reset();
-            // the work of the probe runs themselves (k and 2k steps), and where they got
-            let mut work = 0.0;
-            let mut reach = Vec::new();
-            for m in AUTO_CANDIDATES {
-                for steps in [k, 2 * k, 4 * k] {
-                    let o = flexarm_core::integrate::SolverOptions {
-                        max_steps: steps,
-                        ..c.options.solver.clone()
-                    };
-                    if let Ok(s) = integrate(&system, m, &x0, &span, &o) {
-                        let w = costs.work(m, &s.stats);
-                        if steps < 4 * k {
-                            work += w;
-                        }
-                        let t = s.times.last().copied().unwrap_or(0.0);
-                        let t = match &s.status {
-                            flexarm_core::integrate::Status::Failed { time, .. } => *time,
-                            _ => t,
-                        };
-                        reach.push(format!("{m}@{steps}: t {t:.4} w {w:.0}"));
-                    }
-                    c.controller.reset();
+        // the former probe: two runs per candidate
+        let t = Instant::now();
+        let mut old_work = 0.0;
+        for m in [Method::Tsit45, Method::Bdf, Method::Esdirk34] {
+            for steps in [AUTO_PROBE_STEPS, 2 * AUTO_PROBE_STEPS] {
+                let o = SolverOptions {
+                    max_steps: steps,
+                    ..c.options.solver.clone()
+                };
+                c.controller.reset();
+                if let Ok(s) = integrate(&system, m, &x0, &span, &o) {
+                    old_work += costs.work(m, &s.stats);
                 }
             }
-            println!("    {}", reach.join("; "));
+        }
+        let old_time = t.elapsed().as_secs_f64();
+        c.controller.reset();
+        let (pick, new_time, results) =
+            auto_method_probe(&c.model, c.controller.as_ref(), &c.init, &c.options);
+        let new_work: f64 = results.iter().map(|r| r.work).sum();
+        old_sum += old_time;
+        new_sum += new_time;
+        println!(
+            "{}: pick {pick}; probe work {new_work:.0} (former {old_work:.0}, {:.2} x), wall {:.1} ms (former {:.1} ms, {:.2} x)",
+            c.name,
+            new_work / old_work,
+            1e3 * new_time,
+            1e3 * old_time,
+            new_time / old_time
+        );
+        for r in &results {
             println!(
-                "{:40} k {k:4}: {} | probe work {work:.0}",
-                c.name,
-                r.iter()
-                    .map(|p| format!("{} {:.3e}", p.method, p.rate.unwrap_or(f64::NAN)))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                "    {:9} rate {:.3e} work {:6.0} reach {:.4} window {:?}{}",
+                r.method.name(),
+                r.rate.unwrap_or(f64::NAN),
+                r.work,
+                r.reach.unwrap_or(f64::NAN),
+                r.window.map(|(w, dw)| (w, dw.round())),
+                if r.over_budget { " dropped" } else { "" }
             );
         }
     }
+    println!(
+        "all cases: probe wall {:.1} ms against the former {:.1} ms ({:.2} x)",
+        1e3 * new_sum,
+        1e3 * old_sum,
+        new_sum / old_sum
+    );
 }

@@ -27,6 +27,11 @@ use super::system::OdeSystem;
 /// Receives each output sample `(t, x)`; `Break` stops the run.
 pub(crate) type Sink<'o> = dyn FnMut(f64, &[f64]) -> ControlFlow<()> + 'o;
 
+/// Called after each accepted step that does not end the run, with the accepted steps so
+/// far, the time reached (s) and the LU factorizations so far; `Break` stops the run
+/// (`Status::Stopped`). `auto`'s probe reads its checkpoints through it.
+pub(crate) type OnStep<'o> = dyn FnMut(usize, f64, usize) -> ControlFlow<()> + 'o;
+
 /// What the step loop needs besides the solver.
 pub(crate) struct Drive<'c, 'o> {
     /// Requested output times (s), strictly increasing; `t_out[0]` was already delivered.
@@ -39,6 +44,8 @@ pub(crate) struct Drive<'c, 'o> {
     pub h_min: f64,
     /// Where samples go.
     pub sink: &'o mut Sink<'o>,
+    /// Step observer, if any.
+    pub on_step: Option<&'o mut OnStep<'o>>,
     /// Index of the next output time to deliver.
     pub next: usize,
     /// Time (s) of the last accepted step, kept up to date for failure reports.
@@ -136,6 +143,12 @@ where
             // a max_step stop was reached: re-arm the final stop time
             if let Err(e) = solver.set_stop_time(t_end) {
                 return failed(t_new, format!("could not set the final stop time: {e}"));
+            }
+        }
+        if let Some(f) = d.on_step.as_mut() {
+            let s = solver.get_statistics();
+            if f(s.number_of_steps, t_new, s.number_of_linear_solver_setups).is_break() {
+                return Status::Stopped { time: t_new };
             }
         }
 

@@ -184,6 +184,11 @@ where
             if at_end || d.next >= d.t_out.len() {
                 break 'run Status::Complete;
             }
+            if let Some(f) = d.on_step.as_mut() {
+                if f(stats.steps, t_new, 0).is_break() {
+                    break 'run Status::Stopped { time: t_new };
+                }
+            }
             let h_next = solver.h();
             if h_next.is_nan() || h_next.abs() < d.h_min {
                 break 'run failed(

@@ -40,7 +40,7 @@ use std::ops::ControlFlow;
 
 pub use method::{Method, ParseMethodError};
 pub use options::{SolverOptions, MIN_RTOL};
-pub use probe::{fastest, probe, ProbeCosts, ProbeResult};
+pub use probe::{fastest, probe, probe_one, Mark, ProbeCosts, ProbeResult, ProbeWindow};
 pub use run::STEP_COLLAPSE;
 pub use solution::{IntegrateError, RunReport, Solution, Status};
 pub use stats::SolverStats;
@@ -82,7 +82,7 @@ where
     S: OdeSystem + ?Sized,
     F: FnMut(f64, &[f64]) -> ControlFlow<()>,
 {
-    run::run(system, method, x0, t_out, options, &mut observer)
+    run::run(system, method, x0, t_out, options, &mut observer, None)
 }
 
 #[cfg(test)]

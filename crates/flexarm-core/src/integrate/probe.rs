@@ -1,19 +1,27 @@
-//! The probe behind `auto`: each candidate method integrates the first steps of the run,
-//! and the one that advances simulated time fastest per unit of work is chosen.
+//! The probe behind `auto`: a candidate method integrates the first steps of the run, and
+//! its rate, the simulated time it gains per unit of work, is measured.
 //!
 //! Work is counted, not timed, so the choice is deterministic (a rerun picks the same
 //! method): `cost = rhs + jac_cost * jacobians + lu_cost * factorizations + step_cost * steps`
 //! with the weights of [`ProbeCosts`] in units of one right-hand-side evaluation. Each
-//! candidate runs twice from the initial state, to `k` and to `2k` accepted steps, and its
-//! rate is the simulated time gained between the two over the work spent between them, so
-//! the start-up of the step-size (and BDF order) control is left out. A candidate that
-//! completes the whole span inside the probe is rated by its total work; one that fails is
-//! dropped. Each result also says how far the longer run got ([`ProbeResult::reach`]), which
-//! `sim::auto_method_probe` compares between an explicit and an L-stable candidate.
+//! candidate runs once from the initial state with a checkpoint at `k` accepted steps and
+//! stops at `2k`; its rate is the simulated time gained between the two over the work spent
+//! between them, so the start-up of the step-size (and BDF order) control is left out. The
+//! checkpoint reads the same counts as a run stopped at `k` steps (the solver does not know
+//! it is observed), so the rate is the one of two runs of `k` and `2k` steps at two thirds of
+//! their work. A candidate that completes the whole span inside the probe is rated by its
+//! total work; one that fails is dropped, and so is one whose work passes the `budget` it was
+//! given ([`ProbeResult::over_budget`]). Each result also says how far the run got
+//! ([`ProbeResult::reach`]) and what the probe cost ([`ProbeResult::work`]).
+
+use std::cell::Cell;
+use std::ops::ControlFlow;
+
+use nalgebra::DMatrix;
 
 use super::method::Method;
 use super::options::SolverOptions;
-use super::run::run_collect;
+use super::run::run;
 use super::solution::Status;
 use super::stats::SolverStats;
 use super::system::OdeSystem;
@@ -38,11 +46,19 @@ pub struct ProbeCosts {
 pub struct ProbeResult {
     /// The candidate.
     pub method: Method,
-    /// Simulated seconds per unit of work (RHS evaluations), or `None` if it failed.
+    /// Simulated seconds per unit of work (RHS evaluations), or `None` if it failed, passed
+    /// its budget or was not run.
     pub rate: Option<f64>,
-    /// Simulated time (s) the longer probe run reached from `t0` (the whole span if it
-    /// completed), or `None` if it failed.
+    /// Simulated time (s) the probe run reached from `t0` (the whole span if it completed),
+    /// or `None` if it failed or was not run.
     pub reach: Option<f64>,
+    /// Counted work of the probe run (RHS evaluations; 0 if it was not run).
+    pub work: f64,
+    /// Whether the run was stopped because its work passed the budget.
+    pub over_budget: bool,
+    /// The window the rate was measured on: its start and end times (s) and the work
+    /// between them (RHS evaluations); `None` without a rate.
+    pub window: Option<([f64; 2], f64)>,
 }
 
 impl ProbeCosts {
@@ -60,8 +76,205 @@ impl ProbeCosts {
     }
 }
 
-/// Probes every method of `candidates` on `system` over `[t0, t_end]` with `k` and `2 k`
-/// steps and returns the rates, in the order given.
+impl ProbeResult {
+    /// The result of a candidate that was not run (its probe could not pay for itself).
+    pub fn skipped(method: Method) -> Self {
+        Self {
+            method,
+            rate: None,
+            reach: None,
+            work: 0.0,
+            over_budget: true,
+            window: None,
+        }
+    }
+}
+
+/// `system` with its right-hand-side and Jacobian calls counted, as `SolverStats` counts
+/// them (calls made by the solver; not those inside a finite-difference Jacobian).
+struct Counting<'s, S: OdeSystem + ?Sized> {
+    inner: &'s S,
+    rhs: Cell<usize>,
+    jacobian: Cell<usize>,
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for Counting<'_, S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.rhs.set(self.rhs.get() + 1);
+        self.inner.rhs(t, x, dx);
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
+        self.jacobian.set(self.jacobian.get() + 1);
+        self.inner.jacobian(t, x, jac);
+    }
+    fn check(&self, t: f64, x: &[f64]) -> Result<(), String> {
+        self.inner.check(t, x)
+    }
+}
+
+/// Where a probe window starts or ends: after an accepted step count, or at the first
+/// accepted step that reaches a time (s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mark {
+    /// The step with this many accepted steps.
+    Steps(usize),
+    /// The first step ending at or after this time (s); as a start, the step before it.
+    Time(f64),
+}
+
+/// The window a probe run is rated on and what it may spend.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbeWindow {
+    /// The checkpoint.
+    pub start: Mark,
+    /// Where the run stops.
+    pub end: Mark,
+    /// Work (RHS evaluations) after which the run is dropped.
+    pub budget: f64,
+    /// Work inside the window (after the checkpoint) after which the run is dropped.
+    pub window_budget: f64,
+    /// With step marks: when the run reaches the window's end having spent at most half of
+    /// `grow_share` times the work its rate there predicts for the whole span, the window
+    /// moves on to the next doubling of the step count (`[2k, 4k]`, then `[4k, 8k]`, ...):
+    /// a long run affords a longer look, and later steps are more like the run's own.
+    /// 0 for a fixed window.
+    pub grow_share: f64,
+}
+
+impl ProbeWindow {
+    /// Checkpoint at `k` accepted steps, stop at `2 k`, no budget.
+    pub fn steps(k: usize) -> Self {
+        let k = k.max(1);
+        Self {
+            start: Mark::Steps(k),
+            end: Mark::Steps(2 * k),
+            budget: f64::INFINITY,
+            window_budget: f64::INFINITY,
+            grow_share: 0.0,
+        }
+    }
+}
+
+/// Probes `method` on `system` over `span = [t0, t_end]`: one run from `x0`, rated between
+/// the window's checkpoint and its end, dropped as soon as its counted work passes a budget.
+pub fn probe_one<S: OdeSystem + ?Sized>(
+    system: &S,
+    method: Method,
+    x0: &[f64],
+    span: [f64; 2],
+    options: &SolverOptions,
+    window: &ProbeWindow,
+    costs: &ProbeCosts,
+) -> ProbeResult {
+    let counted = Counting {
+        inner: system,
+        rhs: Cell::new(0),
+        jacobian: Cell::new(0),
+    };
+    let work_at = |steps: usize, lu: usize| {
+        let s = SolverStats {
+            steps,
+            rhs_evals: counted.rhs.get(),
+            jacobian_evals: counted.jacobian.get(),
+            lu_factorizations: lu,
+            ..SolverStats::default()
+        };
+        costs.work(method, &s)
+    };
+    // (time, work) at the checkpoint and at the last step seen
+    let mut first: Option<(f64, f64)> = None;
+    let mut last = (span[0], 1.0);
+    let mut over_budget = false;
+    let mut end = window.end;
+    let len = span[1] - span[0];
+    let mut on_step = |steps: usize, t: f64, lu: usize| {
+        let w = work_at(steps, lu);
+        let prev = last;
+        last = (t, w);
+        if first.is_none() {
+            match window.start {
+                Mark::Steps(k) if steps >= k => first = Some((t, w)),
+                Mark::Time(from) if t >= from => first = Some(prev),
+                _ => {}
+            }
+        }
+        let done = match end {
+            Mark::Steps(n) => steps >= n,
+            Mark::Time(to) => t >= to,
+        };
+        if let (true, Some((t1, w1))) = (done, first) {
+            let predicted = len * (w - w1) / (t - t1);
+            match end {
+                Mark::Steps(n) if t > t1 && 2.0 * w <= window.grow_share * predicted => {
+                    first = Some((t, w));
+                    end = Mark::Steps(2 * n);
+                }
+                _ => return ControlFlow::Break(()),
+            }
+        }
+        let in_window = first.map_or(0.0, |(_, w1)| w - w1);
+        if w > window.budget || in_window > window.window_budget {
+            over_budget = true;
+            return ControlFlow::Break(());
+        }
+        ControlFlow::Continue(())
+    };
+    let mut sink = |_: f64, _: &[f64]| ControlFlow::Continue(());
+    let report = run(
+        &counted,
+        method,
+        x0,
+        &span,
+        options,
+        &mut sink,
+        Some(&mut on_step),
+    );
+    let mut out = ProbeResult {
+        method,
+        rate: None,
+        reach: None,
+        work: 0.0,
+        over_budget,
+        window: None,
+    };
+    let Ok(report) = report else {
+        return out;
+    };
+    out.work = costs.work(method, &report.stats);
+    let (t2, w2) = last;
+    let mut rate_between = |(t1, w1): (f64, f64)| {
+        if w2 > w1 && t2 > t1 {
+            out.rate = Some((t2 - t1) / (w2 - w1));
+            out.window = Some(([t1, t2], w2 - w1));
+        }
+    };
+    match report.status {
+        Status::Complete => {
+            out.reach = Some(len);
+            out.rate = Some(len / out.work);
+            out.window = Some((span, out.work));
+        }
+        Status::Stopped { .. } => {
+            out.reach = Some(t2 - span[0]);
+            if !over_budget {
+                first.map(&mut rate_between);
+            }
+        }
+        // the caller's own step limit came first: rated up to where it got
+        Status::Failed { ref reason, .. } if reason.contains("maximum number of steps") => {
+            out.reach = Some(t2 - span[0]);
+            first.map(&mut rate_between);
+        }
+        Status::Failed { .. } => {}
+    }
+    out
+}
+
+/// Probes every method of `candidates` on `system` over `[t0, t_end]` with a checkpoint at
+/// `k` steps and a stop at `2 k` (no budget) and returns the results, in the order given.
 pub fn probe<S: OdeSystem + ?Sized>(
     system: &S,
     candidates: &[Method],
@@ -71,43 +284,9 @@ pub fn probe<S: OdeSystem + ?Sized>(
     k: usize,
     costs: &ProbeCosts,
 ) -> Vec<ProbeResult> {
-    let reach = |m: Method, steps: usize| -> Option<(f64, f64, bool)> {
-        let o = SolverOptions {
-            max_steps: steps,
-            ..options.clone()
-        };
-        let s = run_collect(system, m, x0, &span, &o).ok()?;
-        let work = costs.work(m, &s.stats);
-        match s.status {
-            Status::Complete => Some((span[1], work, true)),
-            Status::Failed { time, ref reason } if reason.contains("maximum number of steps") => {
-                Some((time, work, false))
-            }
-            _ => None,
-        }
-    };
     candidates
         .iter()
-        .map(|&method| {
-            let mut reached = None;
-            let rate = reach(method, k).and_then(|(t1, w1, done1)| {
-                if done1 {
-                    reached = Some(span[1] - span[0]);
-                    return Some((span[1] - span[0]) / w1);
-                }
-                let (t2, w2, done2) = reach(method, 2 * k)?;
-                reached = Some(t2 - span[0]);
-                if done2 {
-                    return Some((span[1] - span[0]) / w2);
-                }
-                (w2 > w1 && t2 > t1).then(|| (t2 - t1) / (w2 - w1))
-            });
-            ProbeResult {
-                method,
-                rate,
-                reach: reached,
-            }
-        })
+        .map(|&m| probe_one(system, m, x0, span, options, &ProbeWindow::steps(k), costs))
         .collect()
 }
 
@@ -121,4 +300,99 @@ pub fn fastest(results: &[ProbeResult], fallback: Method) -> Method {
             _ => Some((m, v)),
         })
         .map_or(fallback, |(m, _)| m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::integrate;
+
+    /// A stiff linear pair: a slow decay and a fast one (rates 1/s and 1e4/s).
+    struct TwoRates;
+    impl OdeSystem for TwoRates {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+            dx[0] = -x[0] + (3.0 * t).sin();
+            dx[1] = -1e4 * (x[1] - x[0]);
+        }
+    }
+
+    fn costs() -> ProbeCosts {
+        ProbeCosts {
+            jacobian: 3.0,
+            lu: 0.1,
+            step_bdf: 0.27,
+            step_sdirk: 0.84,
+            step_explicit: 0.14,
+        }
+    }
+
+    /// Where a run stopped at `steps` accepted steps got, and its counted work.
+    fn stopped_at(m: Method, steps: usize) -> (f64, f64) {
+        let o = SolverOptions {
+            max_steps: steps,
+            ..SolverOptions::default()
+        };
+        let s = integrate(&TwoRates, m, &[1.0, 0.0], &[0.0, 50.0], &o).unwrap();
+        let Status::Failed { time, .. } = s.status else {
+            panic!("{m}: expected the step limit, got {:?}", s.status);
+        };
+        (time, costs().work(m, &s.stats))
+    }
+
+    #[test]
+    fn the_checkpoint_reads_the_counts_of_runs_stopped_at_k_and_2k() {
+        for m in [Method::Bdf, Method::Esdirk34, Method::Tsit45, Method::Vern8] {
+            let ((t1, w1), (t2, w2)) = (stopped_at(m, 40), stopped_at(m, 80));
+            let r = probe_one(
+                &TwoRates,
+                m,
+                &[1.0, 0.0],
+                [0.0, 50.0],
+                &SolverOptions::default(),
+                &ProbeWindow::steps(40),
+                &costs(),
+            );
+            assert_eq!(r.rate, Some((t2 - t1) / (w2 - w1)), "{m}");
+            assert_eq!(r.reach, Some(t2), "{m}");
+            assert_eq!(r.work, w2, "{m}");
+        }
+    }
+
+    #[test]
+    fn a_run_over_its_budget_is_dropped_and_a_complete_one_rated_by_its_total_work() {
+        let o = SolverOptions::default();
+        let w = ProbeWindow {
+            budget: 100.0,
+            ..ProbeWindow::steps(40)
+        };
+        let r = probe_one(
+            &TwoRates,
+            Method::Tsit45,
+            &[1.0, 0.0],
+            [0.0, 50.0],
+            &o,
+            &w,
+            &costs(),
+        );
+        assert!(r.over_budget && r.rate.is_none(), "{r:?}");
+        assert!(
+            r.work > 100.0 && r.work < 120.0,
+            "stops at the first step past it: {r:?}"
+        );
+        let w = ProbeWindow::steps(400);
+        let short = probe_one(
+            &TwoRates,
+            Method::Bdf,
+            &[1.0, 0.0],
+            [0.0, 1e-3],
+            &o,
+            &w,
+            &costs(),
+        );
+        assert_eq!(short.reach, Some(1e-3));
+        assert_eq!(short.rate, Some(1e-3 / short.work));
+    }
 }

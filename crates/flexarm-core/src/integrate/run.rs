@@ -8,7 +8,7 @@ use diffsol::{NalgebraLU, OdeBuilder, OdeSolverMethod, OdeSolverProblem, OdeSolv
 
 use differential_equations::methods::{Adaptive, ExplicitRungeKutta as DeErk, Ordinary};
 
-use super::diffsol_driver::{drive, Drive, Sink};
+use super::diffsol_driver::{drive, Drive, OnStep, Sink};
 use super::equations::{Equations, M};
 use super::erk_driver::drive_erk;
 use super::method::Method;
@@ -55,14 +55,15 @@ pub(crate) fn validate<S: OdeSystem + ?Sized>(
 }
 
 /// Validates, sets up and runs one integration, streaming samples into `sink`
-/// (`t_out[0]` with `x0` first).
-pub(crate) fn run<S: OdeSystem + ?Sized>(
+/// (`t_out[0]` with `x0` first) and, if given, handing every accepted step to `on_step`.
+pub(crate) fn run<'o, S: OdeSystem + ?Sized>(
     system: &S,
     method: Method,
     x0: &[f64],
     t_out: &[f64],
     options: &SolverOptions,
-    sink: &mut Sink<'_>,
+    sink: &'o mut Sink<'o>,
+    on_step: Option<&'o mut OnStep<'o>>,
 ) -> Result<RunReport, IntegrateError> {
     validate(system, x0, t_out, options)?;
     let start = Instant::now();
@@ -102,6 +103,7 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
         max_steps: options.max_steps,
         h_min,
         sink,
+        on_step,
         next: 1,
         t_last: t0,
     };
@@ -301,7 +303,7 @@ pub(crate) fn run_collect<S: OdeSystem + ?Sized>(
         states.push(x.to_vec());
         ControlFlow::Continue(())
     };
-    let report = run(system, method, x0, t_out, options, &mut sink)?;
+    let report = run(system, method, x0, t_out, options, &mut sink, None)?;
     Ok(super::Solution {
         times,
         states,

@@ -5,15 +5,17 @@
 //! output state into a [`Sample`].
 
 mod arm_system;
+mod auto;
 mod initial;
 mod sample;
 mod simulate;
 pub mod validity;
 
 pub use arm_system::ArmSystem;
+pub use auto::{
+    auto_method, auto_method_probe, auto_probe, auto_probe_costs, AUTO_CANDIDATES,
+    AUTO_PROBE_SHARE, AUTO_PROBE_STEPS, AUTO_STARTUP_ALLOWANCE,
+};
 pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::{Sample, SampleColumn, N_COLUMNS};
-pub use simulate::{
-    auto_method, auto_method_probe, auto_probe_costs, simulate, EnergyDrift, MethodChoice,
-    SimError, SimOptions, SimResult, AUTO_CANDIDATES, AUTO_PROBE_STEPS, AUTO_QUASI_STATIC_REACH,
-};
+pub use simulate::{simulate, EnergyDrift, MethodChoice, SimError, SimOptions, SimResult};

@@ -5,13 +5,13 @@ use std::ops::ControlFlow;
 use std::str::FromStr;
 
 use super::arm_system::{drive_state, ArmSystem};
+use super::auto::auto_method_probe;
 use super::initial::InitialState;
 use super::sample::Sample;
 use crate::control::ActuatorState;
 use crate::control::Controller;
 use crate::integrate::{
-    fastest, integrate_with, probe, IntegrateError, Method, ProbeCosts, SolverOptions, SolverStats,
-    Status,
+    integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
 };
 use crate::model::arm::ArmModel;
 
@@ -175,107 +175,6 @@ impl SimOptions {
     }
 }
 
-/// The spectral rule `auto` falls back on when every probe fails: explicit Tsit45 when the fastest locked-joint mode does not limit
-/// its step, ESDIRK34 otherwise. An explicit step is stable for about `h < 3 / omega_max`;
-/// a fourth-order step that meets `rtol` on the joint motion (time scale about 1 s) is
-/// about `h_acc = rtol^(1/4)` s, and an implicit step costs about five explicit ones,
-/// so the explicit method wins while `omega_max < 15 / h_acc`.
-pub fn auto_method(model: &ArmModel, q0: &[f64], rtol: f64) -> Method {
-    let omega_max = model
-        .dynamics
-        .linearize_locked(q0)
-        .map(|l| l.omega.iter().fold(0.0_f64, |a, w| a.max(w.abs())))
-        .unwrap_or(f64::INFINITY);
-    let h_acc = rtol.powf(0.25);
-    if omega_max < 15.0 / h_acc {
-        Method::Tsit45
-    } else {
-        Method::Esdirk34
-    }
-}
-
-/// Accepted steps of the shorter probe run of each candidate (the longer one takes twice as many).
-pub const AUTO_PROBE_STEPS: usize = 150;
-
-/// The methods `auto` probes.
-pub const AUTO_CANDIDATES: [Method; 3] = [Method::Tsit45, Method::Bdf, Method::Esdirk34];
-
-/// The probe's work weights for a model with `n` coordinates (state dimension 2n), in
-/// right-hand-side evaluations.
-///
-/// * Jacobian: `13 + n / 2`. The exact state Jacobian (one dual pass of the inverse dynamics
-///   per state column, one factorization of M) measured 16.2 and 19.6 RHS for TFTFEL with 1
-///   and 3 modes per field (n = 6 and 14; criterion bench `dynamics`, one run).
-/// * LU of the 2n x 2n Newton matrix: `(2n)^3 / 15000` (about `(2n)^3 / 3` flops against
-///   about 5000 per RHS; 0.12 RHS at n = 6, matching the profile below).
-/// * Per accepted step, the integrator's own work (everything but the RHS and the Jacobian):
-///   0.27 RHS for diffsol's BDF, 0.84 for its ESDIRK34, 0.14 for the explicit methods. Measured
-///   with `perf` on the fall (`examples/fall_run.rs`, TFTFEL 1 mode per field, rtol 1e-6):
-///   the solver's share of the samples over the model's share, times the run's RHS count
-///   (Jacobians counted at their weight), per step. The LU solves of the Newton iterations
-///   are most of it for the implicit methods.
-pub fn auto_probe_costs(n: usize) -> ProbeCosts {
-    let m = 2.0 * n as f64;
-    ProbeCosts {
-        jacobian: 13.0 + 0.5 * n as f64,
-        lu: m * m * m / 15_000.0,
-        step_bdf: 0.27,
-        step_sdirk: 0.84,
-        step_explicit: 0.14,
-    }
-}
-
-/// How many times farther than the explicit `rk` the L-stable `esdirk34` must get in the
-/// same number of probe steps for `auto` to take it as quasi-static stiffness (see
-/// [`auto_method_probe`]).
-pub const AUTO_QUASI_STATIC_REACH: f64 = 10.0;
-
-/// The `auto` choice for one run: every method of [`AUTO_CANDIDATES`] integrates the first
-/// [`AUTO_PROBE_STEPS`] and twice as many steps of the run itself (same system, tolerances
-/// and span), and the one with the most simulated time per unit of counted work between the
-/// two wins (see [`crate::integrate::probe`]); deterministic.
-///
-/// One exception, quasi-static stiffness: when `esdirk34`'s longer probe run gets at least
-/// [`AUTO_QUASI_STATIC_REACH`] times farther than `rk`'s in the same number of steps, the
-/// stiff modes only need to be stable, not followed, and `esdirk34` is used. The probe's
-/// window can land on a transient that stalls every implicit method for a moment and rate it
-/// below `rk`, whose step the stiff modes hold at its stability limit for the whole run, and
-/// BDF's orders 3-5 break down later on such lightly damped modes (the stiffness study's
-/// move at EI, GJ x1000: probe rates rk 2.4e-6, bdf 1.6e-6, esdirk34 1.5e-6 s per RHS, but
-/// whole runs of 1.8 million, 0.75 million and 7300 RHS equivalents). Falls back to
-/// [`auto_method`] if every probe fails. Returns the method and the probe's wall time (s).
-pub fn auto_method_probe<C: Controller + ?Sized>(
-    model: &ArmModel,
-    controller: &C,
-    init: &InitialState,
-    opts: &SimOptions,
-) -> (Method, f64) {
-    let start = std::time::Instant::now();
-    let system = ArmSystem::new(&model.dynamics, controller)
-        .with_link1_torsion(model.link1_torsion.as_ref());
-    let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
-    let results = probe(
-        &system,
-        &AUTO_CANDIDATES,
-        &x0,
-        [0.0, opts.end_time],
-        &opts.solver,
-        AUTO_PROBE_STEPS,
-        &auto_probe_costs(model.dof()),
-    );
-    let reach = |m: Method| results.iter().find(|r| r.method == m).and_then(|r| r.reach);
-    let method = match (reach(Method::Esdirk34), reach(Method::Tsit45)) {
-        (Some(implicit), Some(explicit)) if implicit >= AUTO_QUASI_STATIC_REACH * explicit => {
-            Method::Esdirk34
-        }
-        _ if results.iter().all(|r| r.rate.is_none()) => {
-            auto_method(model, &init.q, opts.solver.rtol)
-        }
-        _ => fastest(&results, Method::Esdirk34),
-    };
-    (method, start.elapsed().as_secs_f64())
-}
-
 /// Simulates `model` driven by `controller` from `init`.
 pub fn simulate<C: Controller + ?Sized>(
     model: &ArmModel,
@@ -288,7 +187,10 @@ pub fn simulate<C: Controller + ?Sized>(
     let n = d.dof();
     let (method, probe_time) = match opts.method {
         MethodChoice::Fixed(m) => (m, 0.0),
-        MethodChoice::Auto => auto_method_probe(model, controller, init, opts),
+        MethodChoice::Auto => {
+            let (m, time, _) = auto_method_probe(model, controller, init, opts);
+            (m, time)
+        }
     };
     controller.reset(); // the probe must leave no held command behind
     let system = ArmSystem::new(d, controller).with_link1_torsion(model.link1_torsion.as_ref());
