@@ -87,3 +87,40 @@ fn auto_is_within_1_3_of_the_cheapest_accurate_candidate_on_the_quick_set() {
         );
     }
 }
+
+/// The 3-mode eccentric move over its whole 1.5 s (a long study: about 5 s of runs when
+/// idle): `bdf` is cheap over the first steps but 3 to 4 x dearer than `esdirk34` over the
+/// run. The probe's growing window must see it: `auto`'s pick within 1.3 x the counted work
+/// of the cheaper of the two (both meet the tolerance, docs/integrators.md; `rk` costs
+/// more than both and takes longest, so it is left out here).
+#[test]
+#[ignore = "long study: two whole runs of the 3-mode case (about 5 s idle)"]
+fn auto_sees_the_later_stiffness_of_the_3_mode_case() {
+    let c = cases(false)
+        .into_iter()
+        .find(|c| c.name.contains("3 modes"))
+        .expect("the 3-mode case is in the set");
+    let costs = auto_probe_costs(c.model.dof());
+    let run = |choice: MethodChoice| {
+        let opts = SimOptions {
+            method: choice,
+            ..c.options.clone()
+        };
+        let r = simulate(&c.model, c.controller.as_ref(), &c.init, &opts).unwrap();
+        assert!(r.status.is_complete(), "{choice:?}: {:?}", r.status);
+        (r.method, costs.work(r.method, &r.stats))
+    };
+    let (chosen, _) = run(MethodChoice::Auto);
+    let bdf = run(MethodChoice::Fixed(Method::Bdf)).1;
+    let esdirk = run(MethodChoice::Fixed(Method::Esdirk34)).1;
+    let mine = match chosen {
+        Method::Bdf => bdf,
+        Method::Esdirk34 => esdirk,
+        other => panic!("auto picked {other}"),
+    };
+    println!("auto -> {chosen}: bdf {bdf:.0}, esdirk34 {esdirk:.0}");
+    assert!(
+        mine <= 1.3 * bdf.min(esdirk),
+        "{chosen}: {mine:.0} against bdf {bdf:.0}, esdirk34 {esdirk:.0}"
+    );
+}
