@@ -10,13 +10,13 @@
 use super::cases::{case, damped, Arm, Plan};
 use super::claims::{Claim, Verdict};
 use super::measures::{ee_residual_rms, ee_settling, joint_disturbance};
-use super::results::{Options, Results, Timing};
+
 use super::writer::Writer;
 use crate::error::CliError;
 use crate::plot::{Chart, Series};
 use crate::study::figures::{difference, payload_color, vibration_mm};
 use crate::study::markdown::num;
-use crate::study::runner::Case;
+use crate::study::runner::{run_case, Case, CaseResult};
 
 /// Damping ratio of the showcase runs of figures 24 and 25 (dimensionless).
 pub const SHOWCASE_ZETA: f64 = 0.02;
@@ -52,88 +52,71 @@ pub struct Required {
     pub need: Need,
 }
 
-struct Bracket {
-    mass: f64,
-    lo: f64,
-    hi: f64,
-    target: f64,
-}
-
-fn meets(res: &Results, c: &Case, target: f64) -> Result<bool, CliError> {
-    Ok(ee_settling(res.get(c)?).is_some_and(|t| t <= target))
-}
-
-/// Bisects the required damping ratio of every payload (runs go into `res`).
-pub fn required_ratios(
+/// The required damping ratio of the payload `mass`, with every run it took: its centred
+/// and eccentric undamped runs (the target and the undamped settling time), then, if the
+/// eccentric payload settles later, the bracket's upper end and `plan.bisection_steps`
+/// bisection steps, one run each, in sequence (each step needs the one before). `tick` is
+/// called after each run. The payloads' chains are independent and run in parallel.
+pub fn required_ratio(
     plan: &Plan,
-    o: &Options,
-    res: &mut Results,
-    timing: &mut Timing,
-) -> Result<Vec<Required>, CliError> {
-    let mut out = Vec::new();
-    let mut open = Vec::new();
-    for &m in &plan.masses {
-        let target = ee_settling(res.get(&case(plan, Arm::Centred, m))?);
-        let undamped = ee_settling(res.get(&case(plan, Arm::Eccentric, m))?);
-        let need = match (target, undamped) {
-            (None, _) => Need::NoTarget,
-            (Some(t), Some(u)) if u <= t => Need::None,
-            (Some(t), _) => {
-                open.push(Bracket {
-                    mass: m,
-                    lo: 0.0,
-                    hi: plan.max_damping_ratio,
-                    target: t,
-                });
-                Need::AboveMax
+    mass: f64,
+    tick: &(dyn Fn() + Sync),
+) -> Result<(Required, Vec<CaseResult>), CliError> {
+    let mut runs = Vec::new();
+    let mut run = |c: &Case| -> Result<Option<f64>, CliError> {
+        let r = run_case(c)?;
+        tick();
+        let settling = ee_settling(&r);
+        runs.push(r);
+        Ok(settling)
+    };
+    let target = run(&case(plan, Arm::Centred, mass))?;
+    let undamped = run(&case(plan, Arm::Eccentric, mass))?;
+    let meets = |s: Option<f64>, t: f64| s.is_some_and(|s| s <= t);
+    let need = match (target, undamped) {
+        (None, _) => Need::NoTarget,
+        (Some(t), Some(u)) if u <= t => Need::None,
+        (Some(t), _)
+            if !meets(
+                run(&damped(plan, Arm::Eccentric, mass, plan.max_damping_ratio))?,
+                t,
+            ) =>
+        {
+            Need::AboveMax
+        }
+        (Some(t), _) => {
+            let (mut lo, mut hi) = (0.0, plan.max_damping_ratio);
+            let mut settles = f64::NAN;
+            for _ in 0..plan.bisection_steps {
+                let mid = 0.5 * (lo + hi);
+                match run(&damped(plan, Arm::Eccentric, mass, mid))? {
+                    s if meets(s, t) => {
+                        hi = mid;
+                        settles = s.unwrap_or(f64::NAN);
+                    }
+                    _ => lo = mid,
+                }
             }
-        };
-        out.push(Required {
-            mass: m,
+            if settles.is_nan() {
+                // no step met it: the answer is the bracket's upper end, run first
+                settles = runs
+                    .iter()
+                    .find(|r| r.case == damped(plan, Arm::Eccentric, mass, hi))
+                    .and_then(ee_settling)
+                    .unwrap_or(f64::NAN);
+            }
+            Need::Ratio(hi, settles)
+        }
+    };
+    Ok((
+        Required {
+            mass,
             target,
             undamped,
             need,
-        });
-    }
-    let top: Vec<Case> = open
-        .iter()
-        .map(|b| damped(plan, Arm::Eccentric, b.mass, b.hi))
-        .collect();
-    timing.batch("damping: bracket ends", &top, o, res)?;
-    let mut active = Vec::new();
-    for (b, c) in open.into_iter().zip(&top) {
-        if meets(res, c, b.target)? {
-            active.push(b);
-        }
-    }
-    for step in 0..plan.bisection_steps {
-        let mids: Vec<Case> = active
-            .iter()
-            .map(|b| damped(plan, Arm::Eccentric, b.mass, 0.5 * (b.lo + b.hi)))
-            .collect();
-        timing.batch(
-            &format!("damping: bisection step {}", step + 1),
-            &mids,
-            o,
-            res,
-        )?;
-        for (b, c) in active.iter_mut().zip(&mids) {
-            let mid = 0.5 * (b.lo + b.hi);
-            if meets(res, c, b.target)? {
-                b.hi = mid;
-            } else {
-                b.lo = mid;
-            }
-        }
-    }
-    for b in &active {
-        let r = res.get(&damped(plan, Arm::Eccentric, b.mass, b.hi))?;
-        let t = ee_settling(r).unwrap_or(f64::NAN);
-        if let Some(x) = out.iter_mut().find(|x| x.mass == b.mass) {
-            x.need = Need::Ratio(b.hi, t);
-        }
-    }
-    Ok(out)
+        },
+        runs,
+    ))
 }
 
 fn need_text(n: &Need, max: f64) -> String {
@@ -325,23 +308,14 @@ mod tests {
             max_damping_ratio: 0.2,
             showcase_mass: 3.0,
         };
-        let o = Options {
-            out: std::path::PathBuf::new(),
-            quick: true,
-            jobs: 2,
-            quiet: true,
+        let ticks = std::sync::atomic::AtomicUsize::new(0);
+        let tick = || {
+            ticks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         };
-        let mut res = Results::default();
-        let base = [
-            case(&plan, Arm::Centred, 3.0),
-            case(&plan, Arm::Eccentric, 3.0),
-        ];
-        res.extend(base.iter().map(|c| run_case(c).unwrap()).collect());
-        let mut timing = Timing::default();
-        let req = required_ratios(&plan, &o, &mut res, &mut timing).unwrap();
-        let target = req[0].target.expect("3 kg centred settles within 5 s");
-        assert!(req[0].undamped.unwrap() > target, "{req:?}");
-        let Need::Ratio(z, t) = req[0].need else {
+        let (req, runs) = required_ratio(&plan, 3.0, &tick).unwrap();
+        let target = req.target.expect("3 kg centred settles within 5 s");
+        assert!(req.undamped.unwrap() > target, "{req:?}");
+        let Need::Ratio(z, t) = req.need else {
             panic!("{req:?}")
         };
         assert!(t <= target, "{t} > {target}");
@@ -353,7 +327,8 @@ mod tests {
             ee_settling(&r).is_none_or(|s| s > target),
             "zeta {less} already meets"
         );
-        // Bracket ends plus four steps, one run each.
-        assert_eq!(timing.batches.len(), 5);
+        // Centred, eccentric, the bracket's upper end and four steps, one run each.
+        assert_eq!(runs.len(), 7);
+        assert_eq!(ticks.into_inner(), 7);
     }
 }

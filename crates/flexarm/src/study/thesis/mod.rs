@@ -27,7 +27,7 @@ use cases::{Arm, Plan};
 
 use crate::error::CliError;
 use crate::output::OutputFolder;
-use crate::study::runner::Case;
+use crate::study::runner::{self, Case};
 pub use results::{Options, Results, Timing};
 
 /// The first batch: every payload on RR, TFTFEL centred and eccentric, and the
@@ -48,6 +48,80 @@ pub fn first_batch(plan: &Plan) -> Vec<Case> {
     v
 }
 
+/// Runs every case of the study on `o.jobs` threads at once: the payloads' damping
+/// bisections (each a chain of runs that depend on the one before, [`damping::required_ratio`])
+/// first, and the independent runs of [`first_batch`] beside them, so that no thread waits
+/// at the end of a batch or a bisection step. Each run is deterministic, so the results are
+/// those of running the batches one after the other.
+fn run_all(
+    plan: &Plan,
+    o: &Options,
+    results: &mut Results,
+    timing: &mut Timing,
+) -> Result<Vec<damping::Required>, CliError> {
+    use rayon::prelude::*;
+    let started = Instant::now();
+    let chained: Vec<Case> = plan
+        .masses
+        .iter()
+        .flat_map(|&m| {
+            [
+                cases::case(plan, Arm::Centred, m),
+                cases::case(plan, Arm::Eccentric, m),
+            ]
+        })
+        .collect();
+    let rest: Vec<Case> = first_batch(plan)
+        .into_iter()
+        .filter(|c| !chained.contains(c))
+        .collect();
+    // at most: the centred and eccentric runs, the bracket's end and every step per payload
+    let most = rest.len() + plan.masses.len() * (3 + plan.bisection_steps);
+    let jobs = o.jobs.clamp(1, most);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start {jobs} threads: {e}")))?;
+    let bar = crate::progress::runs_bar(most, o.quiet);
+    let tick = || bar.inc(1);
+    let (chains, others) = pool.install(|| {
+        rayon::join(
+            || {
+                plan.masses
+                    .par_iter()
+                    .map(|&m| damping::required_ratio(plan, m, &tick))
+                    .collect::<Result<Vec<_>, _>>()
+            },
+            || {
+                rest.par_iter()
+                    .map(|c| {
+                        let r = runner::run_case(c);
+                        tick();
+                        r
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            },
+        )
+    });
+    bar.finish_and_clear();
+    let (chains, others) = (chains?, others?);
+    let mut required = Vec::with_capacity(chains.len());
+    let mut n = others.len();
+    results.extend(others);
+    for (r, runs) in chains {
+        n += runs.len();
+        results.extend(runs);
+        required.push(r);
+    }
+    timing.batches.push((
+        "every run (payload sweep, comparisons and the damping bisections, side by side)"
+            .to_string(),
+        n,
+        started.elapsed().as_secs_f64(),
+    ));
+    Ok(required)
+}
+
 /// Runs the thesis study and writes the report.
 pub fn run(o: &Options) -> Result<(), CliError> {
     let started = Instant::now();
@@ -55,13 +129,7 @@ pub fn run(o: &Options) -> Result<(), CliError> {
     let folder = OutputFolder::prepare(&o.out)?;
     let mut results = Results::default();
     let mut timing = Timing::default();
-    timing.batch(
-        "payload sweep and comparisons",
-        &first_batch(&plan),
-        o,
-        &mut results,
-    )?;
-    let required = damping::required_ratios(&plan, o, &mut results, &mut timing)?;
+    let required = run_all(&plan, o, &mut results, &mut timing)?;
     let written = report::write(
         folder.staging(),
         &plan,
