@@ -1,9 +1,9 @@
 //! `flexarm study thesis`: chapter 5 of Hinds (1988) reproduced as `report.md` with
 //! figures, on the thesis preset (shortened link 1, chapter 5's arm).
 //!
-//! The study runs in three batches: the payload sweep with its comparison runs
-//! ([`cases`]), then the bisection for the damping ratio each payload needs
-//! ([`damping`]), all in parallel. Its sections are written by [`payload_study`]
+//! The study runs every case at once on its threads: the payload sweep with its comparison
+//! runs ([`cases`]) beside the bisection for the damping ratio each payload needs
+//! ([`damping`]), one chain of dependent runs per payload. Its sections are written by [`payload_study`]
 //! (figures 11 to 23), [`damping`] (24 to 26), [`control_study`] (27 and bang-bang
 //! against ramp), [`solvers`] (chapter 4's finding), [`twist_study`] (model TT's initial twist,
 //! chapter 1) and [`claims`] (the verdict table).
