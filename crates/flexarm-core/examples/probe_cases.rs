@@ -34,8 +34,13 @@ fn main() {
         }
         let old_time = t.elapsed().as_secs_f64();
         c.controller.reset();
-        let (pick, new_time, results) =
-            auto_method_probe(&c.model, c.controller.as_ref(), &c.init, &c.options);
+        let (pick, new_time, results) = auto_method_probe(
+            &c.model,
+            c.controller.as_ref(),
+            &c.init,
+            c.options.end_time,
+            &c.options.solver,
+        );
         let new_work: f64 = results.iter().map(|r| r.work).sum();
         old_sum += old_time;
         new_sum += new_time;

@@ -17,9 +17,10 @@
 
 use super::arm_system::ArmSystem;
 use super::initial::InitialState;
-use super::simulate::SimOptions;
 use crate::control::Controller;
-use crate::integrate::{fastest, probe_one, Mark, Method, ProbeCosts, ProbeResult, ProbeWindow};
+use crate::integrate::{
+    fastest, probe_one, Mark, Method, ProbeCosts, ProbeResult, ProbeWindow, SolverOptions,
+};
 use crate::model::arm::ArmModel;
 
 /// The spectral rule `auto` falls back on when every probe fails: explicit Tsit45 when the fastest locked-joint mode does not limit
@@ -80,21 +81,22 @@ pub fn auto_probe_costs(n: usize) -> ProbeCosts {
     }
 }
 
-/// Probes every method of [`AUTO_CANDIDATES`] on the run (same system, tolerances and
-/// span), as the module documentation describes; the results in the candidates' order
+/// Probes every method of [`AUTO_CANDIDATES`] on the run from `init` over `[0, end_time]`
+/// (s) with the run's solver options (same system, tolerances and span), as the module documentation describes; the results in the candidates' order
 /// (a candidate dropped before its window ends has no rate). The controller is reset
 /// before each probe run and after the last.
 pub fn auto_probe<C: Controller + ?Sized>(
     model: &ArmModel,
     controller: &C,
     init: &InitialState,
-    opts: &SimOptions,
+    end_time: f64,
+    solver: &SolverOptions,
 ) -> Vec<ProbeResult> {
     let system = ArmSystem::new(&model.dynamics, controller)
         .with_link1_torsion(model.link1_torsion.as_ref());
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
-    let span = [0.0, opts.end_time];
+    let span = [0.0, end_time];
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());
     for &m in &AUTO_CANDIDATES {
         // the best so far sets the window and the budgets
@@ -108,7 +110,7 @@ pub fn auto_probe<C: Controller + ?Sized>(
                 start: Mark::Time(t1),
                 end: Mark::Time(t2),
                 // a run that completed sets a hard bound; a window leaves room for start-up
-                budget: if b.reach == Some(opts.end_time) {
+                budget: if b.reach == Some(end_time) {
                     b.work
                 } else {
                     AUTO_STARTUP_ALLOWANCE * b.work
@@ -122,15 +124,7 @@ pub fn auto_probe<C: Controller + ?Sized>(
             },
         };
         controller.reset();
-        results.push(probe_one(
-            &system,
-            m,
-            &x0,
-            span,
-            &opts.solver,
-            &window,
-            &costs,
-        ));
+        results.push(probe_one(&system, m, &x0, span, solver, &window, &costs));
     }
     controller.reset();
     results
@@ -143,12 +137,13 @@ pub fn auto_method_probe<C: Controller + ?Sized>(
     model: &ArmModel,
     controller: &C,
     init: &InitialState,
-    opts: &SimOptions,
+    end_time: f64,
+    solver: &SolverOptions,
 ) -> (Method, f64, Vec<ProbeResult>) {
     let start = std::time::Instant::now();
-    let results = auto_probe(model, controller, init, opts);
+    let results = auto_probe(model, controller, init, end_time, solver);
     let method = if results.iter().all(|r| r.rate.is_none()) {
-        auto_method(model, &init.q, opts.solver.rtol)
+        auto_method(model, &init.q, solver.rtol)
     } else {
         fastest(&results, Method::Esdirk34)
     };

@@ -188,7 +188,8 @@ pub fn simulate<C: Controller + ?Sized>(
     let (method, probe_time) = match opts.method {
         MethodChoice::Fixed(m) => (m, 0.0),
         MethodChoice::Auto => {
-            let (m, time, _) = auto_method_probe(model, controller, init, opts);
+            let (m, time, _) =
+                auto_method_probe(model, controller, init, opts.end_time, &opts.solver);
             (m, time)
         }
     };
