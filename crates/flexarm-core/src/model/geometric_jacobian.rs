@@ -54,24 +54,24 @@ impl Geometry {
                 moment[k + 1] = moment[k] + (axes[k] * c::<S>(da[k])).cross(&pivots[k]);
             }
             let point = |depth: usize, p: &Vector3<S>| w[depth].cross(p) - moment[depth];
-            *col = PoseTangent::zero();
+            // Every used slot is written (the rotation part first), so the columns need no
+            // clearing between evaluations.
+            // Link 1: carried by rotation 0 only.
+            col.objects[0][0] = Vector3::zeros();
+            for a in 1..self.object_count(0) {
+                col.objects[0][a] = w[1].cross(&pose.objects[0][a]);
+            }
+            // Link 2: its origin is p1; its vectors are carried by rotations 0..3.
+            for a in 1..self.object_count(1) {
+                col.objects[1][a] = w[4].cross(&pose.objects[1][a]);
+            }
             // Translations by the bending coordinates (and, with stiffening, the change of
             // the foreshortening objects d_j d_k g and of the tip along the link axis).
             let shift1 =
                 self.bending_shift(0, j, q, &ez1, &pose.objects[0][1], &mut col.objects[0]);
             let shift2 =
                 self.bending_shift(1, j, q, &ez2, &pose.objects[1][1], &mut col.objects[1]);
-            // Link 1: carried by rotation 0 only.
-            col.objects[0][1] = w[1].cross(&pose.objects[0][1]);
-            for a in 2..self.object_count(0) {
-                col.objects[0][a] += w[1].cross(&pose.objects[0][a]);
-            }
-            // Link 2: its origin is p1; its vectors are carried by rotations 0..3.
             col.objects[1][0] = point(1, &p1) + shift1;
-            col.objects[1][1] = w[4].cross(&pose.objects[1][1]);
-            for a in 2..self.object_count(1) {
-                col.objects[1][a] += w[4].cross(&pose.objects[1][a]);
-            }
             col.payload = point(6, &pose.payload) + shift1 + shift2;
             for (f, depth) in frame_depth {
                 col.omega[f] = pose.frames[f].transpose() * w[depth];
@@ -80,7 +80,7 @@ impl Geometry {
     }
 
     /// What bending coordinate `j` (if it is one of link `link`'s) does to that link's
-    /// objects (written into `objects`: `R_i e_z` on its bending vector, `d(d_j d_k)/dq_j g`
+    /// objects (added to `objects`: `R_i e_z` on its bending vector, `d(d_j d_k)/dq_j g`
     /// on its foreshortening objects) and the translation of the link's tip (returned).
     fn bending_shift<S: Real>(
         &self,
@@ -98,11 +98,11 @@ impl Geometry {
             if lay.bend(link, m) != j {
                 continue;
             }
-            objects[2 + m] = *ez;
+            objects[2 + m] += *ez;
             shift = ez * c::<S>(self.bend_tip[link][m]);
             for p in 0..self.pair_count(link) {
                 let rate = self.pair_rate(link, p, m, q);
-                objects[2 + nb + p] = axis * rate;
+                objects[2 + nb + p] += axis * rate;
                 shift += axis * (rate * self.foreshortening.tip[link][p]);
             }
         }

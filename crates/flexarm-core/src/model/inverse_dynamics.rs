@@ -16,6 +16,7 @@ use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2};
 use super::mass_bias::Terms;
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
+use super::support::Indices;
 
 /// Writes `r = M(q) qdd + h(q, qd)` (generalized forces, SI per coordinate) into `out`
 /// (length dof), using the column and dual scratch of `t` (its M and force fields are left
@@ -34,12 +35,14 @@ pub fn inverse_dynamics<S: Real>(
 ) {
     let n = t.dof();
     let trig = geo.angles(q).map(|a| a.sin_cos());
-    let (cols, buf2) = t.scratch();
-    let motion = geo.pose_motion(q, qd, Some(qdd), &trig, buf2);
+    let (cols, buf2, motion, dual_pose) = t.scratch();
+    geo.pose_motion_into(q, qd, Some(qdd), &trig, buf2, dual_pose, motion);
     geo.pose_columns(&motion.pose, q, cols);
+    let motion = &*motion;
     let acc = &motion.bias;
     let g = c::<S>(gravity);
     let lay = &geo.layout;
+    let support = geo.support();
     for r in out.iter_mut().take(n) {
         *r = S::zero();
     }
@@ -54,12 +57,11 @@ pub fn inverse_dynamics<S: Real>(
                 y[a] += acc.objects[l][b] * c::<S>(gram[a][b]);
             }
         }
-        for j in 0..n {
+        for &j in Indices::of(support.links[l]).as_slice() {
             let mut s = S::zero();
             let mut grav = S::zero();
-            for a in 0..na {
-                let x = &cols[j].objects[l][a];
-                s += x.dot(&y[a]);
+            for (a, (x, ya)) in cols[j].objects[l][..na].iter().zip(&y[..na]).enumerate() {
+                s += x.dot(ya);
                 grav += x.z * gram[0][a];
             }
             out[j] += s + grav * g;
@@ -67,11 +69,11 @@ pub fn inverse_dynamics<S: Real>(
     }
 
     // Point masses: housing at p1 (origin of link 2) and payload CG.
-    for (mass, point, ddot) in [
-        (md.housing_mass, 0, acc.objects[1][0]),
-        (md.payload_mass, 1, acc.payload),
+    for (mass, point, ddot, mask) in [
+        (md.housing_mass, 0, acc.objects[1][0], support.links[0]),
+        (md.payload_mass, 1, acc.payload, support.payload),
     ] {
-        for j in 0..n {
+        for &j in Indices::of(mask).as_slice() {
             let x = if point == 0 {
                 cols[j].objects[1][0]
             } else {
@@ -86,7 +88,7 @@ pub fn inverse_dynamics<S: Real>(
         let i_s = inertia.map(c::<S>);
         let w = motion.velocity.omega[f];
         let euler = i_s * acc.omega[f] + w.cross(&(i_s * w));
-        for j in 0..n {
+        for &j in Indices::of(support.frames[f]).as_slice() {
             out[j] += cols[j].omega[f].dot(&euler);
         }
     }
@@ -114,7 +116,7 @@ pub fn inverse_dynamics<S: Real>(
             spin += u[a] * gt[0][a];
         }
         let gyro = w.cross(&Vector3::y());
-        for j in 0..n {
+        for &j in Indices::of(support.frames[f]).as_slice() {
             out[j] += cols[j].omega[f].y * gud[0] + cols[j].omega[f].dot(&gyro) * spin;
         }
         for k in 0..nt {

@@ -41,6 +41,17 @@ impl<S: Real> PoseTangent<S> {
     }
 }
 
+impl<S: Real> PoseRates<S> {
+    /// All zeros.
+    pub fn zero() -> Self {
+        Self {
+            pose: Pose::zero(),
+            velocity: PoseTangent::zero(),
+            bias: PoseTangent::zero(),
+        }
+    }
+}
+
 /// Pose, velocities and bias accelerations at (q, qdot).
 #[derive(Clone, Copy, Debug)]
 pub struct PoseRates<S: Real> {
@@ -116,6 +127,26 @@ impl Geometry {
         trig: &[(S, S); 6],
         buf: &mut [Dual2<S>],
     ) -> PoseRates<S> {
+        let mut out = PoseRates::zero();
+        let mut dual = Pose::zero();
+        self.pose_motion_into(q, qd, qdd, trig, buf, &mut dual, &mut out);
+        out
+    }
+
+    /// [`pose_motion`](Self::pose_motion) into existing storage (`dual` is scratch for the
+    /// second-order dual pose). Only the used object slots are written, so storage reused
+    /// across evaluations is neither cleared nor copied.
+    #[allow(clippy::too_many_arguments)]
+    pub fn pose_motion_into<S: Real>(
+        &self,
+        q: &[S],
+        qd: &[S],
+        qdd: Option<&[S]>,
+        trig: &[(S, S); 6],
+        buf: &mut [Dual2<S>],
+        dual: &mut Pose<Dual2<S>>,
+        out: &mut PoseRates<S>,
+    ) {
         for (i, (b, (qi, vi))) in buf.iter_mut().zip(q.iter().zip(qd)).enumerate() {
             let ai = qdd.map_or(S::zero(), |a| a[i]);
             *b = Dual2::new(*qi, *vi, ai);
@@ -134,16 +165,16 @@ impl Geometry {
                 Dual2::new(c, -s * w, -c * w * w - s * al),
             );
         }
-        let p = self.pose_with_trig(&buf[..q.len()], &dtrig);
+        self.pose_into(&buf[..q.len()], &dtrig, dual);
+        let p = &*dual;
         let re = |v: &Vector3<Dual2<S>>| v.map(|x| x.re);
-        let mut pose = Pose {
-            frames: [Matrix3::zeros(); 4],
-            objects: [[Vector3::zeros(); MAX_OBJECTS]; 2],
-            tips: [re(&p.tips[0]), re(&p.tips[1])],
-            payload: re(&p.payload),
-        };
-        let mut vel = PoseTangent::zero();
-        let mut bias = PoseTangent::zero();
+        let PoseRates {
+            pose,
+            velocity: vel,
+            bias,
+        } = out;
+        pose.tips = [re(&p.tips[0]), re(&p.tips[1])];
+        pose.payload = re(&p.payload);
         for l in 0..2 {
             for a in 0..self.object_count(l) {
                 let o = &p.objects[l][a];
@@ -160,10 +191,6 @@ impl Geometry {
         }
         vel.payload = p.payload.map(|x| x.v1);
         bias.payload = p.payload.map(|x| x.v2);
-        PoseRates {
-            pose,
-            velocity: vel,
-            bias,
-        }
     }
 }
+

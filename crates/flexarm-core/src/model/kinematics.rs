@@ -79,6 +79,19 @@ pub struct Pose<D: Real> {
     pub payload: Vector3<D>,
 }
 
+impl<D: Real> Pose<D> {
+    /// All zeros (frames included).
+    pub fn zero() -> Self {
+        let z = Vector3::zeros();
+        Self {
+            frames: [Matrix3::zeros(); 4],
+            objects: [[z; MAX_OBJECTS]; 2],
+            tips: [z; 2],
+            payload: z,
+        }
+    }
+}
+
 impl Geometry {
     /// Tip slope zeta_i = w_i'(l_i) (rad) and tip twist eta_i(l_i) (rad) of a link.
     pub fn tip_angles<D: Real>(&self, link: usize, q: &[D]) -> (D, D) {
@@ -169,26 +182,31 @@ impl Geometry {
     /// The pose given `(sin, cos)` of the six [`angles`](Self::angles) (callers that
     /// evaluate many derivative passes compute the trigonometry once).
     pub fn pose_with_trig<D: Real>(&self, q: &[D], trig: &[(D, D); 6]) -> Pose<D> {
+        let mut pose = Pose::zero();
+        self.pose_into(q, trig, &mut pose);
+        pose
+    }
+
+    /// [`pose_with_trig`](Self::pose_with_trig) into existing storage: writes the frames,
+    /// tips, payload and the first [`object_count`](Self::object_count) objects of each
+    /// link, and leaves the unused object slots as they are (callers that reuse one
+    /// `Pose` for many evaluations avoid clearing and copying the fixed-capacity arrays).
+    pub fn pose_into<D: Real>(&self, q: &[D], trig: &[(D, D); 6], out: &mut Pose<D>) {
         let zero = Vector3::zeros();
-        let mut objects = [[zero; MAX_OBJECTS]; 2];
         let r1 = mul_rot_x(&Matrix3::identity(), trig[0].0, trig[0].1);
-        let p1 = self.link_objects(0, q, &r1, zero, &mut objects[0]);
+        let p1 = self.link_objects(0, q, &r1, zero, &mut out.objects[0]);
         let rt1 = mul_rot_y(&mul_rot_x(&r1, trig[1].0, trig[1].1), trig[2].0, trig[2].1);
         let r2 = mul_rot_x(&rt1, trig[3].0, trig[3].1);
-        let p2 = self.link_objects(1, q, &r2, p1, &mut objects[1]);
+        let p2 = self.link_objects(1, q, &r2, p1, &mut out.objects[1]);
         let r3 = mul_rot_y(&mul_rot_x(&r2, trig[4].0, trig[4].1), trig[5].0, trig[5].1);
         let e = Vector3::new(
             c::<D>(self.payload_offset[0]),
             c::<D>(self.payload_offset[1]),
             c::<D>(self.payload_offset[2]),
         );
-        let pc = p2 + r3 * e;
-        Pose {
-            frames: [r1, rt1, r2, r3],
-            objects,
-            tips: [p1, p2],
-            payload: pc,
-        }
+        out.payload = p2 + r3 * e;
+        out.frames = [r1, rt1, r2, r3];
+        out.tips = [p1, p2];
     }
 
     /// Where a rigid arm at the same joint angles would put the payload CG (m).

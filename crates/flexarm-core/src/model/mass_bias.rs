@@ -22,10 +22,11 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use num_dual::Dual2;
 
 use super::inertia::{ElasticData, MassData};
-use super::jacobians::PoseTangent;
-use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
+use super::jacobians::{PoseRates, PoseTangent};
+use super::kinematics::{Geometry, Pose, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
+use super::support::{Indices, Mask};
 
 /// Selects one point's vector from a pose tangent.
 type PointOf<S> = fn(&PoseTangent<S>) -> Vector3<S>;
@@ -46,7 +47,18 @@ pub struct Terms<S: Real> {
     cols: Vec<PoseTangent<S>>,
     weighted: Vec<[Vector3<S>; MAX_OBJECTS]>,
     buf2: Vec<Dual2<S>>,
+    rates: PoseRates<S>,
+    dual_pose: Pose<Dual2<S>>,
 }
+
+/// The scratch [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics) borrows
+/// from a [`Terms`]: pose columns, dual seeds, pose motion and its dual pose.
+pub(crate) type Scratch<'a, S> = (
+    &'a mut [PoseTangent<S>],
+    &'a mut [Dual2<S>],
+    &'a mut PoseRates<S>,
+    &'a mut Pose<Dual2<S>>,
+);
 
 impl<S: Real> Terms<S> {
     /// Workspace for a model with `n` coordinates.
@@ -61,6 +73,8 @@ impl<S: Real> Terms<S> {
             cols: vec![PoseTangent::zero(); n],
             weighted: vec![[Vector3::zeros(); MAX_OBJECTS]; n],
             buf2: vec![Dual2::new(z, z, z); n],
+            rates: PoseRates::zero(),
+            dual_pose: Pose::zero(),
         }
     }
 
@@ -70,8 +84,13 @@ impl<S: Real> Terms<S> {
     }
 
     /// The pose-column and second-order dual scratch (for [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics)).
-    pub(crate) fn scratch(&mut self) -> (&mut [PoseTangent<S>], &mut [Dual2<S>]) {
-        (&mut self.cols, &mut self.buf2)
+    pub(crate) fn scratch(&mut self) -> Scratch<'_, S> {
+        (
+            &mut self.cols,
+            &mut self.buf2,
+            &mut self.rates,
+            &mut self.dual_pose,
+        )
     }
 
     /// Total bias force h = coriolis + gravity + elastic + damping, into `out`.
@@ -123,64 +142,74 @@ fn assemble<S: Real>(
 ) {
     let n = t.dof();
     let trig = geo.angles(q).map(|a| a.sin_cos());
-    let rates = geo.pose_rates(q, qd, &trig, &mut t.buf2);
-    geo.pose_columns(&rates.pose, q, &mut t.cols);
+    geo.pose_motion_into(q, qd, None, &trig, &mut t.buf2, &mut t.dual_pose, &mut t.rates);
+    geo.pose_columns(&t.rates.pose, q, &mut t.cols);
+    let rates = &t.rates;
     t.mass.fill(S::zero());
     t.coriolis.fill(S::zero());
     t.gravity.fill(S::zero());
     let g = c::<S>(gravity);
     let lay = &geo.layout;
+    let support = geo.support();
 
-    // Link translation: constant Gram form over the link objects.
+    // Link translation: constant Gram form over the link objects, over the columns
+    // that move the link (the others are zero).
     for l in 0..2 {
         let na = geo.object_count(l);
         let gram = &md.link_gram[l];
-        for j in 0..n {
-            for a in 0..na {
-                let mut y = Vector3::zeros();
-                for b in 0..na {
-                    y += t.cols[j].objects[l][b] * c::<S>(gram[a][b]);
-                }
-                t.weighted[j][a] = y;
-            }
-        }
-        for j in 0..n {
+        let bias = &rates.bias.objects[l][..na];
+        let moving = Indices::of(support.links[l]);
+        let moving = moving.as_slice();
+        for &j in moving {
+            let x = &t.cols[j].objects[l][..na];
+            let wj = &mut t.weighted[j][..na];
             let mut cor = S::zero();
             let mut grav = S::zero();
-            for a in 0..na {
-                cor += t.weighted[j][a].dot(&rates.bias.objects[l][a]);
-                grav += t.cols[j].objects[l][a].z * gram[0][a];
+            for (a, (w, row)) in wj.iter_mut().zip(gram).enumerate() {
+                let mut y = Vector3::zeros();
+                for (xb, gab) in x.iter().zip(&row[..na]) {
+                    y += xb * c::<S>(*gab);
+                }
+                *w = y;
+                cor += y.dot(&bias[a]);
+                grav += x[a].z * gram[0][a];
             }
             t.coriolis[j] += cor;
             t.gravity[j] += grav * g;
-            if !with_mass {
-                continue;
-            }
-            for k in 0..=j {
-                let mut m = S::zero();
-                for a in 0..na {
-                    m += t.weighted[j][a].dot(&t.cols[k].objects[l][a]);
+        }
+        if !with_mass {
+            continue;
+        }
+        for (jj, &j) in moving.iter().enumerate() {
+            let wj = &t.weighted[j][..na];
+            for &k in &moving[..=jj] {
+                let xk = &t.cols[k].objects[l][..na];
+                let mut s = S::zero();
+                for (w, x) in wj.iter().zip(xk) {
+                    s += w.dot(x);
                 }
-                t.mass[(j, k)] += m;
+                t.mass[(j, k)] += s;
             }
         }
     }
 
-    // Point masses: housing at p1 (= origin of link 2) and payload CG.
-    let points: [(f64, PointOf<S>); 2] = [
-        (md.housing_mass, |p| p.objects[1][0]),
-        (md.payload_mass, |p| p.payload),
+    // Point masses: housing at p1 (= origin of link 2, moved like link 1) and payload CG.
+    let points: [(f64, PointOf<S>, Mask); 2] = [
+        (md.housing_mass, |p| p.objects[1][0], support.links[0]),
+        (md.payload_mass, |p| p.payload, support.payload),
     ];
-    for (mass, get) in points {
+    for (mass, get, mask) in points {
         let acc = get(&rates.bias);
-        for j in 0..n {
+        let moving = Indices::of(mask);
+        let moving = moving.as_slice();
+        for (jj, &j) in moving.iter().enumerate() {
             let xj = get(&t.cols[j]);
             t.coriolis[j] += xj.dot(&acc) * mass;
             t.gravity[j] += xj.z * (g * mass);
             if !with_mass {
                 continue;
             }
-            for k in 0..=j {
+            for &k in &moving[..=jj] {
                 t.mass[(j, k)] += xj.dot(&get(&t.cols[k])) * mass;
             }
         }
@@ -191,14 +220,16 @@ fn assemble<S: Real>(
         let i_s = inertia.map(c::<S>);
         let w = rates.velocity.omega[f];
         let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
-        for j in 0..n {
+        let moving = Indices::of(support.frames[f]);
+        let moving = moving.as_slice();
+        for (jj, &j) in moving.iter().enumerate() {
             let wj = t.cols[j].omega[f];
             t.coriolis[j] += wj.dot(&euler);
             if !with_mass {
                 continue;
             }
             let iwj = i_s * wj;
-            for k in 0..=j {
+            for &k in &moving[..=jj] {
                 t.mass[(j, k)] += iwj.dot(&t.cols[k].omega[f]);
             }
         }
@@ -219,10 +250,12 @@ fn assemble<S: Real>(
             spin += *ub * gt[0][b];
         }
         let gyro = w.cross(&Vector3::y()); // Omega x e_y
-                                           // U_a,j = du_a/dqdot_j: [Omega_j,y, 1 if j is this link's k-th twist coordinate].
+        // U_a,j = du_a/dqdot_j: [Omega_j,y, 1 if j is this link's k-th twist coordinate].
         let first = lay.twist(l, 0);
         let twist_of = |j: usize| (first..first + nt).contains(&j).then(|| j - first);
-        for j in 0..n {
+        let moving = Indices::of(support.torsion[l]);
+        let moving = moving.as_slice();
+        for (jj, &j) in moving.iter().enumerate() {
             let mut vj = [S::zero(); MAX_MODES_PER_FIELD + 1];
             let wy = t.cols[j].omega[f].y;
             let tj = twist_of(j);
@@ -236,7 +269,7 @@ fn assemble<S: Real>(
             if !with_mass {
                 continue;
             }
-            for k in 0..=j {
+            for &k in &moving[..=jj] {
                 let mut m = vj[0] * t.cols[k].omega[f].y;
                 if let Some(kk) = twist_of(k) {
                     m += vj[1 + kk];

@@ -16,6 +16,7 @@ pub mod rigid;
 pub mod scalar;
 pub mod section;
 pub mod spec;
+pub mod support;
 pub mod tip_body;
 pub mod torsion_table;
 
