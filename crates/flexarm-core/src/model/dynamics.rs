@@ -10,7 +10,7 @@ use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 use num_dual::Dual64;
 
 use super::inertia::{ElasticData, MassData};
-use super::inverse_dynamics::inverse_dynamics;
+use super::inverse_dynamics::inverse_dynamics_at;
 use super::kinematics::Geometry;
 use super::mass_bias::{evaluate, evaluate_forces, Terms};
 use super::scalar::Real;
@@ -218,9 +218,10 @@ impl Dynamics {
     /// Jacobian of the state equations `x' = [qdot, qddot(q, qdot)]` with respect to
     /// x = [q, qdot] at fixed joint torques, exact (forward-mode AD); `jac` is 2n x 2n.
     ///
-    /// With `r(q, qdot, qddot) = M qddot + h` ([`inverse_dynamics`]) and `r = Q` fixed,
+    /// With `r(q, qdot, qddot) = M qddot + h` ([`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics)) and `r = Q` fixed,
     /// `d qddot/dx = -M^-1 dr/dx` at `qddot = qddot(x)`: one dual pass of the O(n) inverse
-    /// dynamics per column and one factorization of M for all of them.
+    /// dynamics per column and one factorization of M for all of them (the qdot columns share
+    /// one pose and pose Jacobian).
     pub fn state_jacobian(
         &self,
         q: &[f64],
@@ -258,7 +259,9 @@ impl Dynamics {
                 ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
                 ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
             }
-            inverse_dynamics(
+            // The qdot columns all have q without derivative part: the pose and its
+            // columns of the first of them serve the others.
+            inverse_dynamics_at(
                 g,
                 md,
                 ed,
@@ -268,6 +271,7 @@ impl Dynamics {
                 &ws.qdd_dual,
                 &mut ws.dual,
                 &mut ws.r_dual,
+                dir > n,
             );
             for r in 0..n {
                 ws.rhs[r] = -ws.r_dual[r].eps;

@@ -24,7 +24,7 @@ fn pair(modes: usize, p: usize) -> (usize, usize) {
 }
 
 /// [`crate::modes::slope_pairs`] without allocation (up to [`MAX_STIFFENING_MODES`] modes).
-fn slope_pairs_fixed(modes: usize) -> [(usize, usize); MAX_PAIRS] {
+pub(crate) fn slope_pairs_fixed(modes: usize) -> [(usize, usize); MAX_PAIRS] {
     let mut out = [(0, 0); MAX_PAIRS];
     let mut p = 0;
     for j in 0..modes.min(MAX_STIFFENING_MODES) {

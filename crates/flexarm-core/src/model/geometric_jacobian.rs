@@ -23,17 +23,9 @@ use super::scalar::{c, Real};
 impl Geometry {
     /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j.
     pub fn pose_columns<S: Real>(&self, pose: &Pose<S>, q: &[S], cols: &mut [PoseTangent<S>]) {
-        let [r1, rt1, r2, r3] = &pose.frames;
-        let [p1, p2] = pose.tips;
-        let axes: [Vector3<S>; 6] = [
-            Vector3::x(),
-            r1.column(0).into_owned(),
-            rt1.column(1).into_owned(),
-            r2.column(0).into_owned(),
-            r2.column(0).into_owned(),
-            r3.column(1).into_owned(),
-        ];
-        let pivots = [Vector3::zeros(), p1, p1, p1, p2, p2];
+        let [r1, _, r2, _] = &pose.frames;
+        let p1 = pose.tips[0];
+        let (axes, pivots) = self.chain_axes(pose);
         let frame_depth = [
             (FRAME_LINK1, 1),
             (FRAME_HOUSING, 3),
@@ -77,6 +69,21 @@ impl Geometry {
                 col.omega[f] = pose.frames[f].transpose() * w[depth];
             }
         }
+    }
+
+    /// The spatial axes `s_k` and pivots `c_k` of the six chain rotations at `pose`.
+    pub(crate) fn chain_axes<S: Real>(&self, pose: &Pose<S>) -> ([Vector3<S>; 6], [Vector3<S>; 6]) {
+        let [r1, rt1, r2, r3] = &pose.frames;
+        let [p1, p2] = pose.tips;
+        let axes = [
+            Vector3::x(),
+            r1.column(0).into_owned(),
+            rt1.column(1).into_owned(),
+            r2.column(0).into_owned(),
+            r2.column(0).into_owned(),
+            r3.column(1).into_owned(),
+        ];
+        (axes, [Vector3::zeros(), p1, p1, p1, p2, p2])
     }
 
     /// What bending coordinate `j` (if it is one of link `link`'s) does to that link's

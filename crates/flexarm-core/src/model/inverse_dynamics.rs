@@ -3,8 +3,9 @@
 //! Every Lagrange term of `mass_bias.rs` has the form `x_j . (W xddot_b)` with the bias
 //! acceleration `xddot_b = Jdot qdot`; since `M_jk qddot_k = x_j . (W x_k) qddot_k`, the sum
 //! `M qddot + h` is the same expression with the *full* acceleration `J qddot + Jdot qdot` in
-//! place of the bias. That acceleration comes from the same second-order dual number as the
-//! bias, seeded along `s -> q + s qdot + s^2/2 qddot` ([`Geometry::pose_motion`]). The cost is
+//! place of the bias: the bias from the closed-form rates (`rates.rs`) plus the pose columns
+//! times qddot (the same as the second-order dual number seeded along
+//! `s -> q + s qdot + s^2/2 qddot`, [`Geometry::pose_motion`]). The cost is
 //! O(n) in the number of coordinates (forming M is O(n^2)), which makes it the cheap way to the
 //! state Jacobian: at fixed torques, `d qddot/dx = -M^-1 dr/dx` at `qddot = qddot(x)`, one
 //! factorization of M for all columns. Generic over the scalar like the rest of the physics.
@@ -12,11 +13,12 @@
 use nalgebra::Vector3;
 
 use super::inertia::{ElasticData, MassData};
+use super::jacobians::PoseTangent;
 use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2};
 use super::mass_bias::Terms;
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
-use super::support::Indices;
+use super::support::{Bits, Support};
 
 /// Writes `r = M(q) qdd + h(q, qd)` (generalized forces, SI per coordinate) into `out`
 /// (length dof), using the column and dual scratch of `t` (its M and force fields are left
@@ -33,16 +35,39 @@ pub fn inverse_dynamics<S: Real>(
     t: &mut Terms<S>,
     out: &mut [S],
 ) {
+    inverse_dynamics_at(geo, md, ed, gravity, q, qd, qdd, t, out, false);
+}
+
+/// [`inverse_dynamics`], reusing the pose and pose columns left in `t` by the previous
+/// call when `same_q` (that call was at the same `q`, scalar parts and derivatives alike).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inverse_dynamics_at<S: Real>(
+    geo: &Geometry,
+    md: &MassData,
+    ed: &ElasticData,
+    gravity: f64,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    t: &mut Terms<S>,
+    out: &mut [S],
+    same_q: bool,
+) {
     let n = t.dof();
-    let trig = geo.angles(q).map(|a| a.sin_cos());
-    let (cols, buf2, motion, dual_pose) = t.scratch();
-    geo.pose_motion_into(q, qd, Some(qdd), &trig, buf2, dual_pose, motion);
-    geo.pose_columns(&motion.pose, q, cols);
+    let support = geo.support();
+    let (cols, motion) = t.scratch();
+    if same_q {
+        geo.rates_at_pose(q, qd, motion);
+    } else {
+        let trig = geo.angles(q).map(|a| a.sin_cos());
+        geo.pose_rates_into(q, qd, &trig, motion);
+        geo.pose_columns(&motion.pose, q, cols);
+    }
+    add_columns(geo, &support, cols, qdd, &mut motion.bias);
     let motion = &*motion;
     let acc = &motion.bias;
     let g = c::<S>(gravity);
     let lay = &geo.layout;
-    let support = geo.support();
     for r in out.iter_mut().take(n) {
         *r = S::zero();
     }
@@ -57,7 +82,7 @@ pub fn inverse_dynamics<S: Real>(
                 y[a] += acc.objects[l][b] * c::<S>(gram[a][b]);
             }
         }
-        for &j in Indices::of(support.links[l]).as_slice() {
+        for j in Bits(support.links[l]) {
             let mut s = S::zero();
             let mut grav = S::zero();
             for (a, (x, ya)) in cols[j].objects[l][..na].iter().zip(&y[..na]).enumerate() {
@@ -73,7 +98,7 @@ pub fn inverse_dynamics<S: Real>(
         (md.housing_mass, 0, acc.objects[1][0], support.links[0]),
         (md.payload_mass, 1, acc.payload, support.payload),
     ] {
-        for &j in Indices::of(mask).as_slice() {
+        for j in Bits(mask) {
             let x = if point == 0 {
                 cols[j].objects[1][0]
             } else {
@@ -88,7 +113,7 @@ pub fn inverse_dynamics<S: Real>(
         let i_s = inertia.map(c::<S>);
         let w = motion.velocity.omega[f];
         let euler = i_s * acc.omega[f] + w.cross(&(i_s * w));
-        for &j in Indices::of(support.frames[f]).as_slice() {
+        for j in Bits(support.frames[f]) {
             out[j] += cols[j].omega[f].dot(&euler);
         }
     }
@@ -116,7 +141,7 @@ pub fn inverse_dynamics<S: Real>(
             spin += u[a] * gt[0][a];
         }
         let gyro = w.cross(&Vector3::y());
-        for &j in Indices::of(support.frames[f]).as_slice() {
+        for j in Bits(support.frames[f]) {
             out[j] += cols[j].omega[f].y * gud[0] + cols[j].omega[f].dot(&gyro) * spin;
         }
         for k in 0..nt {
@@ -143,5 +168,35 @@ pub fn inverse_dynamics<S: Real>(
     }
     for i in 0..n {
         out[i] += qd[i] * ed.damping[i];
+    }
+}
+
+/// Turns the bias accelerations `acc` (at qddot = 0) into the full accelerations
+/// `J qddot + Jdot qdot` by adding the pose columns times qddot, over each quantity's support.
+fn add_columns<S: Real>(
+    geo: &Geometry,
+    support: &Support,
+    cols: &[PoseTangent<S>],
+    qdd: &[S],
+    acc: &mut PoseTangent<S>,
+) {
+    for l in 0..2 {
+        let na = geo.object_count(l);
+        for j in Bits(support.links[l]) {
+            for (x, col) in acc.objects[l][..na]
+                .iter_mut()
+                .zip(&cols[j].objects[l][..na])
+            {
+                *x += col * qdd[j];
+            }
+        }
+    }
+    for j in Bits(support.payload) {
+        acc.payload += cols[j].payload * qdd[j];
+    }
+    for f in 0..4 {
+        for j in Bits(support.frames[f]) {
+            acc.omega[f] += cols[j].omega[f] * qdd[j];
+        }
     }
 }

@@ -193,4 +193,3 @@ impl Geometry {
         bias.payload = p.payload.map(|x| x.v2);
     }
 }
-

@@ -19,14 +19,13 @@
 //! Lagrangian and the textbook rigid two-link equations.
 
 use nalgebra::{DMatrix, DVector, Vector3};
-use num_dual::Dual2;
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::{PoseRates, PoseTangent};
-use super::kinematics::{Geometry, Pose, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
+use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
-use super::support::{Indices, Mask};
+use super::support::{up_to, Bits, Mask};
 
 /// Selects one point's vector from a pose tangent.
 type PointOf<S> = fn(&PoseTangent<S>) -> Vector3<S>;
@@ -46,19 +45,8 @@ pub struct Terms<S: Real> {
     pub damping: DVector<S>,
     cols: Vec<PoseTangent<S>>,
     weighted: Vec<[Vector3<S>; MAX_OBJECTS]>,
-    buf2: Vec<Dual2<S>>,
     rates: PoseRates<S>,
-    dual_pose: Pose<Dual2<S>>,
 }
-
-/// The scratch [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics) borrows
-/// from a [`Terms`]: pose columns, dual seeds, pose motion and its dual pose.
-pub(crate) type Scratch<'a, S> = (
-    &'a mut [PoseTangent<S>],
-    &'a mut [Dual2<S>],
-    &'a mut PoseRates<S>,
-    &'a mut Pose<Dual2<S>>,
-);
 
 impl<S: Real> Terms<S> {
     /// Workspace for a model with `n` coordinates.
@@ -72,9 +60,7 @@ impl<S: Real> Terms<S> {
             damping: DVector::from_element(n, z),
             cols: vec![PoseTangent::zero(); n],
             weighted: vec![[Vector3::zeros(); MAX_OBJECTS]; n],
-            buf2: vec![Dual2::new(z, z, z); n],
             rates: PoseRates::zero(),
-            dual_pose: Pose::zero(),
         }
     }
 
@@ -83,14 +69,9 @@ impl<S: Real> Terms<S> {
         self.cols.len()
     }
 
-    /// The pose-column and second-order dual scratch (for [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics)).
-    pub(crate) fn scratch(&mut self) -> Scratch<'_, S> {
-        (
-            &mut self.cols,
-            &mut self.buf2,
-            &mut self.rates,
-            &mut self.dual_pose,
-        )
+    /// The pose-column and pose-motion scratch (for [`inverse_dynamics`](super::inverse_dynamics::inverse_dynamics)).
+    pub(crate) fn scratch(&mut self) -> (&mut [PoseTangent<S>], &mut PoseRates<S>) {
+        (&mut self.cols, &mut self.rates)
     }
 
     /// Total bias force h = coriolis + gravity + elastic + damping, into `out`.
@@ -142,7 +123,7 @@ fn assemble<S: Real>(
 ) {
     let n = t.dof();
     let trig = geo.angles(q).map(|a| a.sin_cos());
-    geo.pose_motion_into(q, qd, None, &trig, &mut t.buf2, &mut t.dual_pose, &mut t.rates);
+    geo.pose_rates_into(q, qd, &trig, &mut t.rates);
     geo.pose_columns(&t.rates.pose, q, &mut t.cols);
     let rates = &t.rates;
     t.mass.fill(S::zero());
@@ -158,9 +139,8 @@ fn assemble<S: Real>(
         let na = geo.object_count(l);
         let gram = &md.link_gram[l];
         let bias = &rates.bias.objects[l][..na];
-        let moving = Indices::of(support.links[l]);
-        let moving = moving.as_slice();
-        for &j in moving {
+        let mask = support.links[l];
+        for j in Bits(mask) {
             let x = &t.cols[j].objects[l][..na];
             let wj = &mut t.weighted[j][..na];
             let mut cor = S::zero();
@@ -180,9 +160,9 @@ fn assemble<S: Real>(
         if !with_mass {
             continue;
         }
-        for (jj, &j) in moving.iter().enumerate() {
+        for j in Bits(mask) {
             let wj = &t.weighted[j][..na];
-            for &k in &moving[..=jj] {
+            for k in Bits(up_to(mask, j)) {
                 let xk = &t.cols[k].objects[l][..na];
                 let mut s = S::zero();
                 for (w, x) in wj.iter().zip(xk) {
@@ -200,16 +180,14 @@ fn assemble<S: Real>(
     ];
     for (mass, get, mask) in points {
         let acc = get(&rates.bias);
-        let moving = Indices::of(mask);
-        let moving = moving.as_slice();
-        for (jj, &j) in moving.iter().enumerate() {
+        for j in Bits(mask) {
             let xj = get(&t.cols[j]);
             t.coriolis[j] += xj.dot(&acc) * mass;
             t.gravity[j] += xj.z * (g * mass);
             if !with_mass {
                 continue;
             }
-            for &k in &moving[..=jj] {
+            for k in Bits(up_to(mask, j)) {
                 t.mass[(j, k)] += xj.dot(&get(&t.cols[k])) * mass;
             }
         }
@@ -220,16 +198,15 @@ fn assemble<S: Real>(
         let i_s = inertia.map(c::<S>);
         let w = rates.velocity.omega[f];
         let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
-        let moving = Indices::of(support.frames[f]);
-        let moving = moving.as_slice();
-        for (jj, &j) in moving.iter().enumerate() {
+        let mask = support.frames[f];
+        for j in Bits(mask) {
             let wj = t.cols[j].omega[f];
             t.coriolis[j] += wj.dot(&euler);
             if !with_mass {
                 continue;
             }
             let iwj = i_s * wj;
-            for &k in &moving[..=jj] {
+            for k in Bits(up_to(mask, j)) {
                 t.mass[(j, k)] += iwj.dot(&t.cols[k].omega[f]);
             }
         }
@@ -250,15 +227,14 @@ fn assemble<S: Real>(
             spin += *ub * gt[0][b];
         }
         let gyro = w.cross(&Vector3::y()); // Omega x e_y
-        // U_a,j = du_a/dqdot_j: [Omega_j,y, 1 if j is this link's k-th twist coordinate].
+                                           // U_a,j = du_a/dqdot_j: [Omega_j,y, 1 if j is this link's k-th twist coordinate].
         let first = lay.twist(l, 0);
         let twist_of = |j: usize| (first..first + nt).contains(&j).then(|| j - first);
-        let moving = Indices::of(support.torsion[l]);
-        let moving = moving.as_slice();
-        for (jj, &j) in moving.iter().enumerate() {
-            let mut vj = [S::zero(); MAX_MODES_PER_FIELD + 1];
+        let mask = support.torsion[l];
+        for j in Bits(mask) {
             let wy = t.cols[j].omega[f].y;
             let tj = twist_of(j);
+            let mut vj = [S::zero(); MAX_MODES_PER_FIELD + 1];
             for a in 0..=nt {
                 vj[a] = wy * gt[a][0];
                 if let Some(k) = tj {
@@ -269,7 +245,7 @@ fn assemble<S: Real>(
             if !with_mass {
                 continue;
             }
-            for &k in &moving[..=jj] {
+            for k in Bits(up_to(mask, j)) {
                 let mut m = vj[0] * t.cols[k].omega[f].y;
                 if let Some(kk) = twist_of(k) {
                     m += vj[1 + kk];

@@ -12,6 +12,7 @@ pub mod layout;
 pub mod linearize;
 pub mod mass_bias;
 pub mod observe;
+pub mod rates;
 pub mod rigid;
 pub mod scalar;
 pub mod section;

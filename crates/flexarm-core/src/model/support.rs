@@ -10,10 +10,9 @@
 //! its own bending only, the housing frame not by joint 2, link 2 not by its own torsion.
 //! Skipping a product with an exact zero leaves every sum unchanged.
 
-use super::inertia::MAX_DOF;
 use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
 
-/// Bit `j` set where coordinate q_j moves the quantity (at most [`MAX_DOF`] <= 32 bits).
+/// Bit `j` set where coordinate q_j moves the quantity (at most [`MAX_DOF`](super::inertia::MAX_DOF) <= 32 bits).
 pub type Mask = u32;
 
 /// The coordinates each pose quantity depends on.
@@ -29,30 +28,27 @@ pub struct Support {
     pub torsion: [Mask; 2],
 }
 
-/// The set bits of a mask in increasing order, as indices.
+/// Iterates over the set bits of a mask in increasing order.
 #[derive(Clone, Copy, Debug)]
-pub struct Indices {
-    idx: [usize; MAX_DOF],
-    len: usize,
+pub struct Bits(pub Mask);
+
+impl Iterator for Bits {
+    type Item = usize;
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let j = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(j)
+    }
 }
 
-impl Indices {
-    /// The indices of the set bits of `mask`, ascending.
-    pub fn of(mut mask: Mask) -> Self {
-        let mut idx = [0; MAX_DOF];
-        let mut len = 0;
-        while mask != 0 && len < MAX_DOF {
-            idx[len] = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            len += 1;
-        }
-        Self { idx, len }
-    }
-
-    /// The indices as a slice.
-    pub fn as_slice(&self) -> &[usize] {
-        &self.idx[..self.len]
-    }
+/// The bits of `mask` at positions `<= j` (the coordinates of a lower-triangle row).
+#[inline]
+pub fn up_to(mask: Mask, j: usize) -> Mask {
+    mask & (((2u64 << j) - 1) as Mask)
 }
 
 fn bits(first: usize, count: usize) -> Mask {
@@ -138,8 +134,9 @@ mod tests {
     }
 
     #[test]
-    fn indices_list_the_set_bits() {
-        assert_eq!(Indices::of(0b1011_0010).as_slice(), &[1, 4, 5, 7]);
-        assert!(Indices::of(0).as_slice().is_empty());
+    fn bits_list_the_set_bits() {
+        assert_eq!(Bits(0b1011_0010).collect::<Vec<_>>(), [1, 4, 5, 7]);
+        assert_eq!(up_to(0b1011_0010, 4), 0b1_0010);
+        assert_eq!(up_to(Mask::MAX, 31), Mask::MAX);
     }
 }
