@@ -10,7 +10,7 @@
 //! state Jacobian: at fixed torques, `d qddot/dx = -M^-1 dr/dx` at `qddot = qddot(x)`, one
 //! factorization of M for all columns. Generic over the scalar like the rest of the physics.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::PoseTangent;
@@ -110,6 +110,9 @@ pub(crate) fn inverse_dynamics_at<S: Real>(
 
     // Rigid rotations: Omega_j . (I Omegadot + Omega x I Omega).
     for (f, inertia) in md.rigid_bodies() {
+        if inertia == Matrix3::zeros() {
+            continue; // a point mass: every term is 0
+        }
         let i_s = inertia.map(c::<S>);
         let w = motion.velocity.omega[f];
         let euler = i_s * acc.omega[f] + w.cross(&(i_s * w));

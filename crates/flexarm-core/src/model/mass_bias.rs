@@ -18,7 +18,7 @@
 //! the exact Lagrange terms; the tests check them against the Hessian of the
 //! Lagrangian and the textbook rigid two-link equations.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::{PoseRates, PoseTangent};
@@ -195,6 +195,9 @@ fn assemble<S: Real>(
 
     // Rigid rotations: housing about its x axis, payload with its full tensor.
     for (f, inertia) in md.rigid_bodies() {
+        if inertia == Matrix3::zeros() {
+            continue; // a point mass (the fall's housing and payload): every term is 0
+        }
         let i_s = inertia.map(c::<S>);
         let w = rates.velocity.omega[f];
         let euler = i_s * rates.bias.omega[f] + w.cross(&(i_s * w));
