@@ -3,11 +3,12 @@
 //! The six chain angles are linear in q with the constant gradients of
 //! [`Geometry::angle_gradient`] (theta_i on joint i, the tip slope zeta_l on link l's
 //! bending coordinates, the tip twist eta_l on its torsion coordinates), and a frame
-//! depends on q only through the angles of the rotations before it. So column j of a frame's angular rate is exactly zero unless one of
-//! those angles has a non-zero derivative along q_j; a link's objects also move with the
-//! bending coordinates of that link and (through the link-2 origin, link 1's tip) of link
-//! 1. The assembly of M and h skips the exactly-zero columns: link 1 is moved by theta1 and
-//! its own bending only, the housing frame not by joint 2, link 2 not by its own torsion.
+//! depends on q only through the angles of the rotations before it. So column j of a
+//! frame's angular rate is exactly zero unless one of those angles has a non-zero
+//! derivative along q_j; a link's objects also move with the bending coordinates of that
+//! link and (through the link-2 origin, link 1's tip) of the first link. The assembly of M
+//! and h skips the exactly-zero columns: link 1 is moved by theta1 and its own bending
+//! only, the housing frame not by joint 2, link 2 not by its own torsion.
 //! Skipping a product with an exact zero leaves every sum unchanged.
 
 use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
