@@ -12,10 +12,12 @@ pub mod layout;
 pub mod linearize;
 pub mod mass_bias;
 pub mod observe;
+pub mod rates;
 pub mod rigid;
 pub mod scalar;
 pub mod section;
 pub mod spec;
+pub mod support;
 pub mod tip_body;
 pub mod torsion_table;
 
