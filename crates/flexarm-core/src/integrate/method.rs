@@ -13,6 +13,11 @@ use std::str::FromStr;
 /// | `trbdf2`   | TR-BDF2               | 2 (emb. 3)   | L-stable                      |
 /// | `rk`       | Tsitouras 5(4) (ERK)  | 5 (emb. 4)   | explicit: not for stiff modes |
 /// | `vern8`    | Verner 8(7), 13 stages| 8 (emb. 7)   | explicit                      |
+/// | `adams`    | CVODE Adams-Moulton   | 1-12         | small stability region        |
+///
+/// `adams` exists only in builds with the `cvode` feature (SUNDIALS CVODE, see
+/// `docs/integrators.md`); [`Method::CVODE_NAMES`] lists its name in every build, so that a
+/// build without the feature can say why it refuses it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
@@ -30,20 +35,44 @@ pub enum Method {
     /// Verner's 8(7) pair with 13 stages and an order-8 continuous extension (8 more stages
     /// per accepted step). From the `differential-equations` crate (`rkv878e`).
     Vern8,
+    /// Variable-order (1-12), variable-step Adams-Moulton of SUNDIALS CVODE (`CV_ADAMS`), with
+    /// Newton iteration on the dense linear solver and the system's own
+    /// [`OdeSystem::jacobian`](super::OdeSystem::jacobian). Needs the `cvode` feature.
+    #[cfg(feature = "cvode")]
+    Adams,
 }
 
 impl Method {
-    /// All methods, in the order of [`Method::NAMES`].
-    pub const ALL: [Method; 5] = [
+    /// All methods of this build, in the order of [`Method::NAMES`].
+    pub const ALL: [Method; 5 + CVODE_COUNT] = [
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
         Method::Tsit45,
         Method::Vern8,
+        #[cfg(feature = "cvode")]
+        Method::Adams,
     ];
 
     /// The accepted names, in the order of [`Method::ALL`].
-    pub const NAMES: [&'static str; 5] = ["bdf", "esdirk34", "trbdf2", "rk", "vern8"];
+    pub const NAMES: [&'static str; 5 + CVODE_COUNT] = [
+        "bdf",
+        "esdirk34",
+        "trbdf2",
+        "rk",
+        "vern8",
+        #[cfg(feature = "cvode")]
+        "adams",
+    ];
+
+    /// The names of the CVODE methods, in every build (they are in [`Method::NAMES`] only
+    /// with the `cvode` feature).
+    pub const CVODE_NAMES: [&'static str; 1] = ["adams"];
+
+    /// True for the methods run by SUNDIALS CVODE (`cvode` feature).
+    pub fn is_cvode(self) -> bool {
+        Method::CVODE_NAMES.contains(&self.name())
+    }
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -53,6 +82,8 @@ impl Method {
             Method::TrBdf2 => "trbdf2",
             Method::Tsit45 => "rk",
             Method::Vern8 => "vern8",
+            #[cfg(feature = "cvode")]
+            Method::Adams => "adams",
         }
     }
 
@@ -69,9 +100,14 @@ impl Method {
             Method::TrBdf2 => 2,
             Method::Tsit45 => 5,
             Method::Vern8 => 8,
+            #[cfg(feature = "cvode")]
+            Method::Adams => 12,
         }
     }
 }
+
+/// Number of CVODE methods in this build (0 without the `cvode` feature).
+const CVODE_COUNT: usize = if cfg!(feature = "cvode") { 1 } else { 0 };
 
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -86,14 +122,35 @@ pub struct ParseMethodError {
     pub input: String,
 }
 
+impl ParseMethodError {
+    /// True if the input names a CVODE method and this build lacks the `cvode` feature.
+    pub fn needs_cvode_feature(&self) -> bool {
+        needs_cvode_feature(&self.input)
+    }
+}
+
+/// True if `name` is a CVODE method's name and this build lacks the `cvode` feature.
+pub(crate) fn needs_cvode_feature(name: &str) -> bool {
+    !cfg!(feature = "cvode") && Method::CVODE_NAMES.contains(&name.trim().to_ascii_lowercase().as_str())
+}
+
+/// Why a CVODE name is refused by a build without the `cvode` feature (with how to enable it).
+pub const CVODE_MISSING: &str = "this build lacks the `cvode` feature (SUNDIALS CVODE); \
+    rebuild with `--features cvode` after installing the Debian packages libsundials-dev and \
+    libclang-dev (docs/integrators.md)";
+
 impl fmt::Display for ParseMethodError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "unknown integration method '{}': allowed names are {}",
-            self.input,
-            Method::NAMES.join(", ")
-        )
+        if self.needs_cvode_feature() {
+            write!(
+                f,
+                "integration method '{}' is not available: {CVODE_MISSING}; ",
+                self.input
+            )?;
+        } else {
+            write!(f, "unknown integration method '{}': ", self.input)?;
+        }
+        write!(f, "allowed names are {}", Method::NAMES.join(", "))
     }
 }
 
@@ -105,8 +162,8 @@ crate::names::serde_by_name!(Method, &Method::NAMES);
 impl FromStr for Method {
     type Err = ParseMethodError;
 
-    /// Parses one of `bdf`, `esdirk34`, `trbdf2`, `rk`, `vern8` (ASCII case-insensitive, surrounding
-    /// whitespace ignored).
+    /// Parses one of [`Method::NAMES`] (ASCII case-insensitive, surrounding whitespace
+    /// ignored).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let key = s.trim().to_ascii_lowercase();
         Method::ALL

@@ -25,6 +25,8 @@
 //! See `docs/integrators.md` for the choice of diffsol, the methods' stability and the
 //! measured costs.
 
+#[cfg(feature = "cvode")]
+mod cvode_driver;
 mod diffsol_driver;
 mod equations;
 mod erk_driver;
@@ -38,7 +40,7 @@ mod system;
 
 use std::ops::ControlFlow;
 
-pub use method::{Method, ParseMethodError};
+pub use method::{Method, ParseMethodError, CVODE_MISSING};
 pub use options::{SolverOptions, MIN_RTOL};
 pub use probe::{fastest, probe, ProbeCosts, ProbeResult};
 pub use run::STEP_COLLAPSE;

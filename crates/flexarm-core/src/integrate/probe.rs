@@ -52,6 +52,9 @@ impl ProbeCosts {
             Method::Bdf => self.step_bdf,
             Method::Esdirk34 | Method::TrBdf2 => self.step_sdirk,
             Method::Tsit45 | Method::Vern8 => self.step_explicit,
+            // a multistep step with a Newton iteration, like diffsol's BDF
+            #[cfg(feature = "cvode")]
+            Method::Adams => self.step_bdf,
         };
         s.rhs_evals as f64
             + self.jacobian * s.jacobian_evals as f64

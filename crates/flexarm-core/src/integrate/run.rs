@@ -107,25 +107,15 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
     };
     if let Some(solver) = ExplicitPair::of(method) {
         let outcome = catch_unwind(AssertUnwindSafe(|| solver.run(system, x0, options, &mut d)));
-        let (status, stats) = match outcome {
-            Ok(pair) => pair,
-            Err(payload) => (
-                Status::Failed {
-                    time: d.t_last,
-                    reason: format!(
-                        "internal panic in the solver or the system: {}",
-                        panic_message(payload.as_ref())
-                    ),
-                },
-                SolverStats::default(),
-            ),
-        };
-        report.samples = d.next;
-        report.status = status;
-        let rhs0 = report.stats.rhs_evals;
-        report.stats = stats;
-        report.stats.rhs_evals += rhs0;
-        return Ok(finish(report));
+        return Ok(finish(absorb_outcome(report, outcome, &d)));
+    }
+
+    #[cfg(feature = "cvode")]
+    if method == Method::Adams {
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            super::cvode_driver::drive_cvode(system, x0, options, &mut d)
+        }));
+        return Ok(finish(absorb_outcome(report, outcome, &d)));
     }
 
     let mut problem = OdeBuilder::<M>::new()
@@ -183,8 +173,36 @@ pub(crate) fn run<S: OdeSystem + ?Sized>(
 
 type DiffsolStats = diffsol::ode_solver::OdeSolverStatistics;
 
+/// `report` (with the initial right-hand-side call counted) completed by the outcome of a
+/// driver that returns its own counts; a caught panic is a failure at the last good time.
+fn absorb_outcome(
+    mut report: RunReport,
+    outcome: std::thread::Result<(Status, SolverStats)>,
+    d: &Drive<'_, '_>,
+) -> RunReport {
+    let (status, stats) = match outcome {
+        Ok(pair) => pair,
+        Err(payload) => (
+            Status::Failed {
+                time: d.t_last,
+                reason: format!(
+                    "internal panic in the solver or the system: {}",
+                    panic_message(payload.as_ref())
+                ),
+            },
+            SolverStats::default(),
+        ),
+    };
+    report.samples = d.next;
+    report.status = status;
+    let rhs0 = report.stats.rhs_evals;
+    report.stats = stats;
+    report.stats.rhs_evals += rhs0;
+    report
+}
+
 /// The text of a caught panic.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
@@ -283,6 +301,8 @@ fn dispatch<S: OdeSystem + ?Sized>(
             go!(problem.explicit_rk_solver(state, tableau))
         }
         Method::Vern8 => Err(format!("{method} is not a diffsol method")),
+        #[cfg(feature = "cvode")]
+        Method::Adams => Err(format!("{method} is not a diffsol method")),
     }
 }
 

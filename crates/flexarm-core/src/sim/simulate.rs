@@ -27,7 +27,15 @@ pub enum MethodChoice {
 
 impl MethodChoice {
     /// `auto` and the names of [`Method::NAMES`].
-    pub const NAMES: [&'static str; 6] = ["auto", "bdf", "esdirk34", "trbdf2", "rk", "vern8"];
+    pub const NAMES: [&'static str; Method::NAMES.len() + 1] = {
+        let mut names = ["auto"; Method::NAMES.len() + 1];
+        let mut i = 0;
+        while i < Method::NAMES.len() {
+            names[i + 1] = Method::NAMES[i];
+            i += 1;
+        }
+        names
+    };
 
     /// The choice's name.
     pub fn name(self) -> &'static str {
@@ -47,11 +55,13 @@ impl FromStr for MethodChoice {
         if s.eq_ignore_ascii_case("auto") {
             return Ok(Self::Auto);
         }
-        s.parse::<Method>().map(Self::Fixed).map_err(|_| {
-            format!(
-                "unknown method '{s}': allowed are {}",
-                MethodChoice::NAMES.join(", ")
-            )
+        s.parse::<Method>().map(Self::Fixed).map_err(|e| {
+            let why = if e.needs_cvode_feature() {
+                format!("method '{s}' is not available: {}", crate::integrate::CVODE_MISSING)
+            } else {
+                format!("unknown method '{s}'")
+            };
+            format!("{why}: allowed are {}", MethodChoice::NAMES.join(", "))
         })
     }
 }

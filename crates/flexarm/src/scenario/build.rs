@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use flexarm_core::control::TorqueTable;
-use flexarm_core::integrate::{IntegrateError, SolverOptions};
+use flexarm_core::integrate::{IntegrateError, Method, SolverOptions, CVODE_MISSING};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
 use flexarm_core::model::torsion_table::TorsionShapes;
@@ -137,12 +137,12 @@ pub fn build_model(l: &Loaded) -> Result<ArmModel, CliError> {
 pub fn sim_options(l: &Loaded) -> Result<SimOptions, CliError> {
     let s = &l.scenario.simulation;
     let method: MethodChoice = s.method.parse().map_err(|_: String| {
-        err(
-            l,
-            "simulation.method",
-            format!("\"{}\"", s.method),
-            &format!("allowed are {}", MethodChoice::NAMES.join(", ")),
-        )
+        let allowed = format!("allowed are {}", MethodChoice::NAMES.join(", "));
+        let why = match s.method.parse::<Method>() {
+            Err(e) if e.needs_cvode_feature() => format!("{CVODE_MISSING}; {allowed}"),
+            _ => allowed,
+        };
+        err(l, "simulation.method", format!("\"{}\"", s.method), &why)
     })?;
     let opts = SimOptions {
         end_time: s.end_time,

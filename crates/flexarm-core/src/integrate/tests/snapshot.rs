@@ -17,7 +17,8 @@ fn oscillator_statistics_are_pinned() {
     let osc = Oscillator::undamped(10.0);
     let t = linspace(0.0, 2.0 * std::f64::consts::PI / osc.w, 21);
     let mut table = String::new();
-    for m in Method::ALL {
+    // the CVODE methods (`cvode` feature) have their own snapshot (`tests/cvode.rs`)
+    for m in Method::ALL.into_iter().filter(|m| !m.is_cvode()) {
         let s = integrate(&osc, m, &[1.0, 0.0], &t, &SolverOptions::default()).unwrap();
         assert!(s.status.is_complete());
         table += &stats_line(m, &s.stats.counts_line());

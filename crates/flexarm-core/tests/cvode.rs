@@ -1,0 +1,107 @@
+//! The CVODE methods on the arm (`cvode` feature): the fall benchmark against a tight `rk`
+//! reference, and a step loop that allocates nothing per step.
+#![cfg(feature = "cvode")]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
+use flexarm_core::control::Passive;
+use flexarm_core::integrate::{integrate, Method, OdeSystem, SolverOptions};
+use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread so far (the harness's threads do not count).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn fall(m: Method, rtol: f64, atol: f64) -> SimResult {
+    let (model, init) = fall_model().unwrap();
+    let opts = SimOptions {
+        end_time: FALL_END_TIME,
+        output_dt: 0.002,
+        method: MethodChoice::Fixed(m),
+        solver: SolverOptions {
+            max_steps: 10_000_000,
+            ..SolverOptions::with_tolerances(rtol, atol)
+        },
+    };
+    simulate(&model, &Passive, &init, &opts).unwrap()
+}
+
+/// Joint angles of `adams` on the fall (2 s, every structural mode ringing
+/// undamped) within 100 x rtol (rad) of `rk` at rtol 1e-13, at rtol 1e-6 and 1e-10.
+#[test]
+fn the_fall_agrees_with_a_tight_rk_reference() {
+    let reference = fall(Method::Tsit45, 1e-13, 1e-15);
+    assert!(reference.status.is_complete());
+    for (rtol, atol) in [(1e-6, 1e-9), (1e-10, 1e-12)] {
+        for m in [Method::Adams] {
+            let r = fall(m, rtol, atol);
+            assert!(r.status.is_complete(), "{m} {rtol:e}: {:?}", r.status);
+            assert_eq!(r.samples.len(), reference.samples.len());
+            let err = r
+                .samples
+                .iter()
+                .zip(&reference.samples)
+                .flat_map(|(s, q)| (0..2).map(move |i| (s.theta[i] - q.theta[i]).abs()))
+                .fold(0.0_f64, f64::max);
+            println!(
+                "rtol {rtol:.0e} {m:9} joint error {err:.2e} rad  {}",
+                r.stats.counts_line()
+            );
+            assert!(err < 100.0 * rtol, "{m} rtol {rtol:e}: joint error {err:e} rad");
+        }
+    }
+}
+
+/// `x'' = -x`, the right-hand side and Jacobian allocation-free.
+struct Unit;
+
+impl OdeSystem for Unit {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = -x[0];
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64], jac: &mut nalgebra::DMatrix<f64>) {
+        jac.copy_from_slice(&[0.0, -1.0, 1.0, 0.0]);
+    }
+}
+
+/// The driver allocates (in Rust) only at setup: a run of 10 x the steps, with the same two
+/// output times, makes the same number of allocations.
+#[test]
+fn the_step_loop_does_not_allocate() {
+    for m in [Method::Adams] {
+        let count = |t_end: f64| {
+            let before = ALLOCATIONS.with(Cell::get);
+            let s = integrate(&Unit, m, &[1.0, 0.0], &[0.0, t_end], &SolverOptions::default())
+                .unwrap();
+            assert!(s.status.is_complete(), "{m}: {:?}", s.status);
+            (ALLOCATIONS.with(Cell::get) - before, s.stats.steps)
+        };
+        let (short, short_steps) = count(10.0);
+        let (long, long_steps) = count(100.0);
+        println!("{m}: {short} allocations for {short_steps} steps, {long} for {long_steps}");
+        assert!(long_steps > 5 * short_steps, "{m}");
+        assert_eq!(short, long, "{m}: allocations grow with the steps");
+    }
+}
