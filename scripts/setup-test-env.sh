@@ -52,3 +52,22 @@ if [ ! -x /usr/bin/chromium ]; then
     fi
 fi
 /usr/bin/chromium --version
+
+# SUNDIALS CVODE for the optional `adams` method (cargo feature `cvode`, tested by
+# scripts/test-all.sh): Debian's libsundials-dev (6.4) and libclang-dev (for bindgen);
+# skipped when both are installed. The plain build (`cargo run --release`) needs neither.
+installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
+if ! installed libsundials-dev || ! installed libclang-dev; then
+    if command -v apt-get >/dev/null; then
+        SUDO=""
+        [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+        $SUDO apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+            libsundials-dev libclang-dev
+    else
+        echo "libsundials-dev and libclang-dev not found and apt-get not available:" \
+            "install SUNDIALS 6 and libclang for the cvode feature" >&2
+        exit 1
+    fi
+fi
+echo "SUNDIALS $(sed -n 's/^#define SUNDIALS_VERSION "\(.*\)"$/\1/p' /usr/include/sundials/sundials_config.h)"

@@ -6,11 +6,13 @@ cd "$(dirname "$0")/.."
 bash scripts/setup-test-env.sh
 
 # Rust: unit, integration and doc tests of every crate. The command line turns on the
-# core's `serde` feature, so the core's tests here include its serde round trips.
-cargo test --workspace --release
+# core's `serde` feature, so the core's tests here include its serde round trips; the
+# `cvode` feature (the `adams` method, SUNDIALS from the setup script) is on too.
+cargo test --workspace --release --features flexarm/cvode
 
-# Lints, with every feature and with the core on its own (no `serde`: selecting only
-# flexarm-core keeps the command line's features out of its build).
+# Lints, with every feature (`cvode` included) and with the core on its own (no `serde`,
+# no `cvode`: selecting only flexarm-core keeps the command line's features out of its
+# build).
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 cargo clippy -p flexarm-core --all-targets -- -D warnings
 
