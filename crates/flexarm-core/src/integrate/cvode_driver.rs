@@ -270,12 +270,6 @@ fn setup<S: OdeSystem + ?Sized>(
         cv.dky = sun::N_VNew_Serial(len, cv.ctx);
         not_null("N_VNew_Serial", cv.dky.is_null())?;
         slice_mut(cv.y, n).copy_from_slice(x0);
-        // fused vector operations (one pass for CVODE's linear combinations of its history
-        // vectors instead of one call per term); CVODE's own vectors are clones of `y`
-        check(
-            "N_VEnableFusedOps_Serial",
-            sun::N_VEnableFusedOps_Serial(cv.y, 1),
-        )?;
         cv.mem = sun::CVodeCreate(sun::CV_ADAMS as c_int, cv.ctx);
         not_null("CVodeCreate", cv.mem.is_null())?;
         let mem = cv.mem;
