@@ -53,9 +53,10 @@ if [ ! -x /usr/bin/chromium ]; then
 fi
 /usr/bin/chromium --version
 
-# SUNDIALS CVODE for the optional `adams` method (cargo feature `cvode`, tested by
-# scripts/test-all.sh): Debian's libsundials-dev (6.4) and libclang-dev (for bindgen);
-# skipped when both are installed. The plain build (`cargo run --release`) needs neither.
+# SUNDIALS CVODE for the optional `adams` method (cargo feature `cvode`, on in the Rust tests
+# of scripts/test-all.sh; the Python wheel above is built without it, so that it links no
+# system library): Debian's libsundials-dev (6.4) and libclang-dev (for bindgen); skipped
+# when both are installed. The plain build (`cargo run --release`) needs neither.
 installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
 if ! installed libsundials-dev || ! installed libclang-dev; then
     if command -v apt-get >/dev/null; then

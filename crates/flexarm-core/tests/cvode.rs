@@ -65,7 +65,10 @@ fn the_fall_agrees_with_a_tight_rk_reference() {
                 "rtol {rtol:.0e} {m:9} joint error {err:.2e} rad  {}",
                 r.stats.counts_line()
             );
-            assert!(err < 100.0 * rtol, "{m} rtol {rtol:e}: joint error {err:e} rad");
+            assert!(
+                err < 100.0 * rtol,
+                "{m} rtol {rtol:e}: joint error {err:e} rad"
+            );
         }
     }
 }
@@ -93,8 +96,14 @@ fn the_step_loop_does_not_allocate() {
     for m in [Method::Adams] {
         let count = |t_end: f64| {
             let before = ALLOCATIONS.with(Cell::get);
-            let s = integrate(&Unit, m, &[1.0, 0.0], &[0.0, t_end], &SolverOptions::default())
-                .unwrap();
+            let s = integrate(
+                &Unit,
+                m,
+                &[1.0, 0.0],
+                &[0.0, t_end],
+                &SolverOptions::default(),
+            )
+            .unwrap();
             assert!(s.status.is_complete(), "{m}: {:?}", s.status);
             (ALLOCATIONS.with(Cell::get) - before, s.stats.steps)
         };

@@ -24,8 +24,8 @@ fn run(dir: &Path, method: &str, rtol: &str) -> (serde_json::Value, Vec<f64>) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{method}: {stderr}");
     let d = dir.join(&out_dir);
-    let summary = serde_json::from_str(&fs::read_to_string(d.join("summary.json")).unwrap())
-        .unwrap();
+    let summary =
+        serde_json::from_str(&fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
     let csv = fs::read_to_string(d.join("timeseries.csv")).unwrap();
     let last = csv
         .lines()

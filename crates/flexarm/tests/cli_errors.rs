@@ -193,8 +193,8 @@ fn unknown_model_or_method() {
     bad_file(
         "[simulation]\nmethod = \"euler\"\n",
         &["simulation.method = \"euler\"", "esdirk34"],
-    );    // the CVODE method in a build without the `cvode` feature: named, with how to enable it
-    // (the binary's core is the one these tests link, features unified)
+    ); // the CVODE method in a build without the `cvode` feature: named, with how to enable it
+       // (the binary's core is the one these tests link, features unified)
     if !flexarm_core::integrate::Method::NAMES.contains(&"adams") {
         bad_file(
             "[simulation]\nmethod = \"adams\"\n",

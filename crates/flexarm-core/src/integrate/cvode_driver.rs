@@ -229,7 +229,10 @@ fn flag_words(flag: c_int) -> &'static str {
 }
 
 /// A CVODE counter (`CVodeGetNum*`) as a count; 0 if it cannot be read.
-fn counter(mem: *mut c_void, get: unsafe extern "C" fn(*mut c_void, *mut c_long) -> c_int) -> usize {
+fn counter(
+    mem: *mut c_void,
+    get: unsafe extern "C" fn(*mut c_void, *mut c_long) -> c_int,
+) -> usize {
     let mut v: c_long = 0;
     // SAFETY: `mem` is a live CVODE memory block and `v` a valid output location.
     let flag = unsafe { get(mem, &mut v) };
@@ -259,12 +262,21 @@ fn setup<S: OdeSystem + ?Sized>(
             Err(format!("{what} failed: {} (flag {flag})", flag_words(flag)))
         }
     };
-    let not_null = |what: &str, p: bool| if p { Err(format!("{what} returned null")) } else { Ok(()) };
+    let not_null = |what: &str, p: bool| {
+        if p {
+            Err(format!("{what} returned null"))
+        } else {
+            Ok(())
+        }
+    };
     // SAFETY: the calls follow CVODE's documented setup order; every pointer passed was
     // created just before and checked non-null; `ud` outlives `cv` (the caller declares
     // `data` first).
     unsafe {
-        check("SUNContext_Create", sun::SUNContext_Create(ptr::null_mut(), &mut cv.ctx))?;
+        check(
+            "SUNContext_Create",
+            sun::SUNContext_Create(ptr::null_mut(), &mut cv.ctx),
+        )?;
         cv.y = sun::N_VNew_Serial(len, cv.ctx);
         not_null("N_VNew_Serial", cv.y.is_null())?;
         cv.dky = sun::N_VNew_Serial(len, cv.ctx);
@@ -277,7 +289,10 @@ fn setup<S: OdeSystem + ?Sized>(
             "CVodeSetErrHandlerFn",
             sun::CVodeSetErrHandlerFn(mem, Some(error_handler::<S>), ud),
         )?;
-        check("CVodeInit", sun::CVodeInit(mem, Some(rhs_callback::<S>), span[0], cv.y))?;
+        check(
+            "CVodeInit",
+            sun::CVodeInit(mem, Some(rhs_callback::<S>), span[0], cv.y),
+        )?;
         check(
             "CVodeSStolerances",
             sun::CVodeSStolerances(mem, options.rtol, options.atol),
@@ -291,7 +306,10 @@ fn setup<S: OdeSystem + ?Sized>(
             "CVodeSetLinearSolver",
             sun::CVodeSetLinearSolver(mem, cv.solver, cv.matrix),
         )?;
-        check("CVodeSetJacFn", sun::CVodeSetJacFn(mem, Some(jacobian_callback::<S>)))?;
+        check(
+            "CVodeSetJacFn",
+            sun::CVodeSetJacFn(mem, Some(jacobian_callback::<S>)),
+        )?;
         // the step limit is the driver's (`max_steps` over the whole run, not per call)
         check("CVodeSetMaxNumSteps", sun::CVodeSetMaxNumSteps(mem, -1))?;
         let h_max = options.max_step.unwrap_or(f64::INFINITY);
@@ -398,7 +416,10 @@ fn step_loop<S: OdeSystem + ?Sized>(
             );
         }
         if let Err(msg) = data.system.check(t_new, y) {
-            return failed(t_new, format!("system check failed at t = {t_new} s: {msg}"));
+            return failed(
+                t_new,
+                format!("system check failed at t = {t_new} s: {msg}"),
+            );
         }
         d.t_last = t_new;
         let at_end = flag == sun::CV_TSTOP_RETURN as c_int || t_new >= t_end;
@@ -420,7 +441,10 @@ fn step_loop<S: OdeSystem + ?Sized>(
                 // SAFETY: `cv.dky` is live with length n.
                 let x = unsafe { slice(cv.dky, n) };
                 if x.iter().any(|v| !v.is_finite()) {
-                    return failed(t_new, format!("interpolated state at t = {ts} s is non-finite"));
+                    return failed(
+                        t_new,
+                        format!("interpolated state at t = {ts} s is non-finite"),
+                    );
                 }
                 (d.sink)(ts, x)
             };

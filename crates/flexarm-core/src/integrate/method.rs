@@ -131,7 +131,8 @@ impl ParseMethodError {
 
 /// True if `name` is a CVODE method's name and this build lacks the `cvode` feature.
 pub(crate) fn needs_cvode_feature(name: &str) -> bool {
-    !cfg!(feature = "cvode") && Method::CVODE_NAMES.contains(&name.trim().to_ascii_lowercase().as_str())
+    !cfg!(feature = "cvode")
+        && Method::CVODE_NAMES.contains(&name.trim().to_ascii_lowercase().as_str())
 }
 
 /// Why a CVODE name is refused by a build without the `cvode` feature (with how to enable it).

@@ -57,7 +57,10 @@ impl FromStr for MethodChoice {
         }
         s.parse::<Method>().map(Self::Fixed).map_err(|e| {
             let why = if e.needs_cvode_feature() {
-                format!("method '{s}' is not available: {}", crate::integrate::CVODE_MISSING)
+                format!(
+                    "method '{s}' is not available: {}",
+                    crate::integrate::CVODE_MISSING
+                )
             } else {
                 format!("unknown method '{s}'")
             };

@@ -87,7 +87,10 @@ fn the_error_is_proportional_to_the_tolerance() {
                 (rtol, err)
             })
             .collect();
-        let shown: Vec<String> = errs.iter().map(|(r, e)| format!("{r:.0e}: {e:.2e}")).collect();
+        let shown: Vec<String> = errs
+            .iter()
+            .map(|(r, e)| format!("{r:.0e}: {e:.2e}"))
+            .collect();
         println!("{m:9} rtol: error {}", shown.join(", "));
         for &(rtol, err) in &errs {
             let ratio = err / rtol;
@@ -148,11 +151,21 @@ fn a_panic_in_a_callback_is_a_failure_with_the_samples_so_far() {
             };
             let refused = sys.refused_at.get();
             println!("{m:9} jacobian {in_jacobian}: failed at {time}: {reason}");
-            assert!(*time < refused, "{m}: failed at {time}, refused at {refused}");
-            assert!(reason.contains("internal panic") && reason.contains("refused"), "{m}: {reason}");
+            assert!(
+                *time < refused,
+                "{m}: failed at {time}, refused at {refused}"
+            );
+            assert!(
+                reason.contains("internal panic") && reason.contains("refused"),
+                "{m}: {reason}"
+            );
             assert!(s.times.len() >= 3, "{m}: {:?}", s.times);
             assert!(s.times.iter().all(|ts| ts <= time));
-            assert!(s.times.len() as f64 >= (time * 10.0).floor(), "{m}: {:?}", s.times);
+            assert!(
+                s.times.len() as f64 >= (time * 10.0).floor(),
+                "{m}: {:?}",
+                s.times
+            );
             let e = Oscillator::undamped(10.0).scaled_error(s.times[2], &s.states[2]);
             assert!(e < 1e-4, "{m}: sample at 0.2 s off by {e:e}");
         }
