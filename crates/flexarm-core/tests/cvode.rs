@@ -50,26 +50,25 @@ fn fall(m: Method, rtol: f64, atol: f64) -> SimResult {
 fn the_fall_agrees_with_a_tight_rk_reference() {
     let reference = fall(Method::Tsit45, 1e-13, 1e-15);
     assert!(reference.status.is_complete());
+    let m = Method::Adams;
     for (rtol, atol) in [(1e-6, 1e-9), (1e-10, 1e-12)] {
-        for m in [Method::Adams] {
-            let r = fall(m, rtol, atol);
-            assert!(r.status.is_complete(), "{m} {rtol:e}: {:?}", r.status);
-            assert_eq!(r.samples.len(), reference.samples.len());
-            let err = r
-                .samples
-                .iter()
-                .zip(&reference.samples)
-                .flat_map(|(s, q)| (0..2).map(move |i| (s.theta[i] - q.theta[i]).abs()))
-                .fold(0.0_f64, f64::max);
-            println!(
-                "rtol {rtol:.0e} {m:9} joint error {err:.2e} rad  {}",
-                r.stats.counts_line()
-            );
-            assert!(
-                err < 100.0 * rtol,
-                "{m} rtol {rtol:e}: joint error {err:e} rad"
-            );
-        }
+        let r = fall(m, rtol, atol);
+        assert!(r.status.is_complete(), "{m} {rtol:e}: {:?}", r.status);
+        assert_eq!(r.samples.len(), reference.samples.len());
+        let err = r
+            .samples
+            .iter()
+            .zip(&reference.samples)
+            .flat_map(|(s, q)| (0..2).map(move |i| (s.theta[i] - q.theta[i]).abs()))
+            .fold(0.0_f64, f64::max);
+        println!(
+            "rtol {rtol:.0e} {m:9} joint error {err:.2e} rad  {}",
+            r.stats.counts_line()
+        );
+        assert!(
+            err < 100.0 * rtol,
+            "{m} rtol {rtol:e}: joint error {err:e} rad"
+        );
     }
 }
 
@@ -93,24 +92,23 @@ impl OdeSystem for Unit {
 /// output times, makes the same number of allocations.
 #[test]
 fn the_step_loop_does_not_allocate() {
-    for m in [Method::Adams] {
-        let count = |t_end: f64| {
-            let before = ALLOCATIONS.with(Cell::get);
-            let s = integrate(
-                &Unit,
-                m,
-                &[1.0, 0.0],
-                &[0.0, t_end],
-                &SolverOptions::default(),
-            )
-            .unwrap();
-            assert!(s.status.is_complete(), "{m}: {:?}", s.status);
-            (ALLOCATIONS.with(Cell::get) - before, s.stats.steps)
-        };
-        let (short, short_steps) = count(10.0);
-        let (long, long_steps) = count(100.0);
-        println!("{m}: {short} allocations for {short_steps} steps, {long} for {long_steps}");
-        assert!(long_steps > 5 * short_steps, "{m}");
-        assert_eq!(short, long, "{m}: allocations grow with the steps");
-    }
+    let m = Method::Adams;
+    let count = |t_end: f64| {
+        let before = ALLOCATIONS.with(Cell::get);
+        let s = integrate(
+            &Unit,
+            m,
+            &[1.0, 0.0],
+            &[0.0, t_end],
+            &SolverOptions::default(),
+        )
+        .unwrap();
+        assert!(s.status.is_complete(), "{m}: {:?}", s.status);
+        (ALLOCATIONS.with(Cell::get) - before, s.stats.steps)
+    };
+    let (short, short_steps) = count(10.0);
+    let (long, long_steps) = count(100.0);
+    println!("{m}: {short} allocations for {short_steps} steps, {long} for {long_steps}");
+    assert!(long_steps > 5 * short_steps, "{m}");
+    assert_eq!(short, long, "{m}: allocations grow with the steps");
 }

@@ -30,8 +30,7 @@ use sundials_sys as sun;
 
 use super::diffsol_driver::Drive;
 use super::options::SolverOptions;
-use super::run::panic_message;
-use super::solution::Status;
+use super::solution::{panic_message, Status};
 use super::stats::SolverStats;
 use super::system::OdeSystem;
 

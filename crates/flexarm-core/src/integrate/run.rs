@@ -13,7 +13,7 @@ use super::equations::{Equations, M};
 use super::erk_driver::drive_erk;
 use super::method::Method;
 use super::options::SolverOptions;
-use super::solution::{IntegrateError, RunReport, Status};
+use super::solution::{panic_message, IntegrateError, RunReport, Status};
 use super::stats::SolverStats;
 use super::system::OdeSystem;
 
@@ -199,15 +199,6 @@ fn absorb_outcome(
     report.stats = stats;
     report.stats.rhs_evals += rhs0;
     report
-}
-
-/// The text of a caught panic.
-pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".to_string())
 }
 
 /// The methods from the `differential-equations` crate.

@@ -1,7 +1,7 @@
 //! CVODE's Adams method (`cvode` feature): the exact Jacobian and CVODE's counters, tolerance
-//! proportionality, panics inside the callbacks, pinned counts. The loops over `Method::ALL`
-//! in the other test files cover it too (accuracy, dense output, failure semantics,
-//! `max_step`, `max_steps`).
+//! proportionality, panics inside the callbacks (its counts are pinned in `snapshot.rs`).
+//! The loops over `Method::ALL` in the other test files cover it too (accuracy, dense output,
+//! failure semantics, `max_step`, `max_steps`).
 
 use std::cell::Cell;
 
@@ -9,10 +9,6 @@ use nalgebra::DMatrix;
 
 use super::problems::{linspace, Oscillator};
 use crate::integrate::{integrate, Method, OdeSystem, SolverOptions, Status};
-
-#[path = "../../../tests/common/snapshot.rs"]
-mod snapshot_file;
-use snapshot_file::{assert_snapshot, stats_line};
 
 const CVODE: [Method; 1] = [Method::Adams];
 
@@ -170,17 +166,4 @@ fn a_panic_in_a_callback_is_a_failure_with_the_samples_so_far() {
             assert!(e < 1e-4, "{m}: sample at 0.2 s off by {e:e}");
         }
     }
-}
-
-#[test]
-fn cvode_statistics_are_pinned() {
-    let osc = Oscillator::undamped(10.0);
-    let t = linspace(0.0, 2.0 * std::f64::consts::PI / osc.w, 21);
-    let mut table = String::new();
-    for m in CVODE {
-        let s = integrate(&osc, m, &[1.0, 0.0], &t, &SolverOptions::default()).unwrap();
-        assert!(s.status.is_complete());
-        table += &stats_line(m, &s.stats.counts_line());
-    }
-    assert_snapshot("integrate_oscillator_cvode", &table);
 }
