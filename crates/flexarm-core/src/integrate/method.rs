@@ -1,4 +1,4 @@
-//! [`Method`]: which diffsol integrator to use, with its user-facing names.
+//! [`Method`]: which integration method to use, with its user-facing names.
 
 use std::fmt;
 use std::str::FromStr;
@@ -15,6 +15,11 @@ use std::str::FromStr;
 /// | `vern8`    | Verner 8(7), 13 stages| 8 (emb. 7)   | explicit                      |
 /// | `vern9`    | Verner 9(8), 16 stages| 9 (emb. 8)   | explicit                      |
 /// | `radau5`   | Radau IIA, 3 stages   | 5 (emb. 3)   | L-stable                      |
+/// | `adams`    | CVODE Adams-Moulton   | 1-12         | small stability region        |
+///
+/// `adams` exists only in builds with the `cvode` feature (SUNDIALS CVODE, see
+/// `docs/integrators.md`); [`Method::CVODE_NAMES`] lists its name in every build, so that a
+/// build without the feature can say why it refuses it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Variable-order (1-5), variable-step backward differentiation formulae (NDF-style, as in
@@ -44,11 +49,16 @@ pub enum Method {
     /// ([`super::OdeSystem::jacobian`]), one real and one complex LU per factorization,
     /// dense output from the collocation polynomial. L-stable, stiffly accurate.
     Radau5,
+    /// Variable-order (1-12), variable-step Adams-Moulton of SUNDIALS CVODE (`CV_ADAMS`), with
+    /// Newton iteration on the dense linear solver and the system's own
+    /// [`OdeSystem::jacobian`](super::OdeSystem::jacobian). Needs the `cvode` feature.
+    #[cfg(feature = "cvode")]
+    Adams,
 }
 
 impl Method {
-    /// All methods, in the order of [`Method::NAMES`].
-    pub const ALL: [Method; 7] = [
+    /// All methods of this build, in the order of [`Method::NAMES`].
+    pub const ALL: [Method; 7 + CVODE_COUNT] = [
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
@@ -56,12 +66,31 @@ impl Method {
         Method::Vern8,
         Method::Vern9,
         Method::Radau5,
+        #[cfg(feature = "cvode")]
+        Method::Adams,
     ];
 
     /// The accepted names, in the order of [`Method::ALL`].
-    pub const NAMES: [&'static str; 7] = [
-        "bdf", "esdirk34", "trbdf2", "rk", "vern8", "vern9", "radau5",
+    pub const NAMES: [&'static str; 7 + CVODE_COUNT] = [
+        "bdf",
+        "esdirk34",
+        "trbdf2",
+        "rk",
+        "vern8",
+        "vern9",
+        "radau5",
+        #[cfg(feature = "cvode")]
+        "adams",
     ];
+
+    /// The names of the CVODE methods, in every build (they are in [`Method::NAMES`] only
+    /// with the `cvode` feature).
+    pub const CVODE_NAMES: [&'static str; 1] = ["adams"];
+
+    /// True for the methods run by SUNDIALS CVODE (`cvode` feature).
+    pub fn is_cvode(self) -> bool {
+        Method::CVODE_NAMES.contains(&self.name())
+    }
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -73,6 +102,8 @@ impl Method {
             Method::Vern8 => "vern8",
             Method::Vern9 => "vern9",
             Method::Radau5 => "radau5",
+            #[cfg(feature = "cvode")]
+            Method::Adams => "adams",
         }
     }
 
@@ -91,9 +122,14 @@ impl Method {
             Method::Vern8 => 8,
             Method::Vern9 => 9,
             Method::Radau5 => 5,
+            #[cfg(feature = "cvode")]
+            Method::Adams => 12,
         }
     }
 }
+
+/// Number of CVODE methods in this build (0 without the `cvode` feature).
+const CVODE_COUNT: usize = if cfg!(feature = "cvode") { 1 } else { 0 };
 
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -108,14 +144,36 @@ pub struct ParseMethodError {
     pub input: String,
 }
 
+impl ParseMethodError {
+    /// True if the input names a CVODE method and this build lacks the `cvode` feature.
+    pub fn needs_cvode_feature(&self) -> bool {
+        needs_cvode_feature(&self.input)
+    }
+}
+
+/// True if `name` is a CVODE method's name and this build lacks the `cvode` feature.
+pub(crate) fn needs_cvode_feature(name: &str) -> bool {
+    !cfg!(feature = "cvode")
+        && Method::CVODE_NAMES.contains(&name.trim().to_ascii_lowercase().as_str())
+}
+
+/// Why a CVODE name is refused by a build without the `cvode` feature (with how to enable it).
+pub const CVODE_MISSING: &str = "this build lacks the `cvode` feature (SUNDIALS CVODE); \
+    rebuild with `--features cvode` after installing the Debian packages libsundials-dev and \
+    libclang-dev (docs/integrators.md)";
+
 impl fmt::Display for ParseMethodError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "unknown integration method '{}': allowed names are {}",
-            self.input,
-            Method::NAMES.join(", ")
-        )
+        if self.needs_cvode_feature() {
+            write!(
+                f,
+                "integration method '{}' is not available: {CVODE_MISSING}; ",
+                self.input
+            )?;
+        } else {
+            write!(f, "unknown integration method '{}': ", self.input)?;
+        }
+        write!(f, "allowed names are {}", Method::NAMES.join(", "))
     }
 }
 

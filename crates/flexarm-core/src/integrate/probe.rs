@@ -68,6 +68,9 @@ impl ProbeCosts {
             Method::Bdf => self.step_bdf,
             Method::Esdirk34 | Method::TrBdf2 | Method::Radau5 => self.step_sdirk,
             Method::Tsit45 | Method::Vern8 | Method::Vern9 => self.step_explicit,
+            // a multistep step with a Newton iteration, like diffsol's BDF
+            #[cfg(feature = "cvode")]
+            Method::Adams => self.step_bdf,
         };
         s.rhs_evals as f64
             + self.jacobian * s.jacobian_evals as f64
