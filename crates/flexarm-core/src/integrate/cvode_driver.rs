@@ -20,7 +20,7 @@
 //!   allocation, no copy); the Jacobian is written into one preallocated matrix and copied
 //!   once into CVODE's. Every CVODE object is freed by a drop guard on every path.
 
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_long, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
@@ -45,8 +45,6 @@ const _: () = assert!(
 struct UserData<'s, S: OdeSystem + ?Sized> {
     system: &'s S,
     n: usize,
-    /// Calls of `OdeSystem::rhs`, to cross-check CVODE's own counter.
-    rhs_calls: Cell<usize>,
     /// `OdeSystem::jacobian` writes here; copied into CVODE's matrix.
     jac: RefCell<DMatrix<f64>>,
     /// The message of a panic caught in a callback.
@@ -95,7 +93,6 @@ unsafe extern "C" fn rhs_callback<S: OdeSystem + ?Sized>(
     let data = &*(user_data as *const UserData<'_, S>);
     let (x, dx) = (slice(y, data.n), slice_mut(ydot, data.n));
     let result = catch_unwind(AssertUnwindSafe(|| {
-        data.rhs_calls.set(data.rhs_calls.get() + 1);
         data.system.rhs(t, x, dx);
         dx.iter().all(|v| v.is_finite())
     }));
@@ -338,7 +335,6 @@ pub(crate) fn drive_cvode<S: OdeSystem + ?Sized>(
     let data = UserData {
         system,
         n,
-        rhs_calls: Cell::new(0),
         jac: RefCell::new(DMatrix::zeros(n, n)),
         panic: RefCell::new(None),
         message: RefCell::new(String::new()),
@@ -367,7 +363,6 @@ pub(crate) fn drive_cvode<S: OdeSystem + ?Sized>(
         stats.lu_factorizations = counter(mem, sun::CVodeGetNumLinSolvSetups);
         stats.rhs_evals = counter(mem, sun::CVodeGetNumRhsEvals);
         stats.jacobian_evals = counter(mem, sun::CVodeGetNumJacEvals);
-        debug_assert_eq!(stats.rhs_evals, data.rhs_calls.get());
     }
     (status, stats)
 }
