@@ -2,30 +2,13 @@
 //! reference, and a step loop that allocates nothing per step.
 #![cfg(feature = "cvode")]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
+use common::alloc_count::{allocations, Counting};
 
 use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
 use flexarm_core::control::Passive;
 use flexarm_core::integrate::{integrate, Method, OdeSystem, SolverOptions};
 use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread so far (the harness's threads do not count).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -94,7 +77,7 @@ impl OdeSystem for Unit {
 fn the_step_loop_does_not_allocate() {
     let m = Method::Adams;
     let count = |t_end: f64| {
-        let before = ALLOCATIONS.with(Cell::get);
+        let before = allocations();
         let s = integrate(
             &Unit,
             m,
@@ -104,7 +87,7 @@ fn the_step_loop_does_not_allocate() {
         )
         .unwrap();
         assert!(s.status.is_complete(), "{m}: {:?}", s.status);
-        (ALLOCATIONS.with(Cell::get) - before, s.stats.steps)
+        (allocations() - before, s.stats.steps)
     };
     let (short, short_steps) = count(10.0);
     let (long, long_steps) = count(100.0);

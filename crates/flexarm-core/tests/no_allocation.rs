@@ -4,8 +4,8 @@
 //! Only the allocations of the thread under test count: the test harness's own threads
 //! may allocate at any moment (reporting, timing) and would make the count flaky.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
+use common::alloc_count::{allocations, Counting};
 
 use flexarm_core::control::Controller;
 use flexarm_core::control::{Actuator, GainChoice, JointController, LawKind};
@@ -16,28 +16,6 @@ use flexarm_core::params::presets;
 use flexarm_core::sim::ArmSystem;
 use flexarm_core::trajectory::{Move, Profile};
 use nalgebra::DMatrix;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread so far.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // `try_with`: a thread being torn down has no counter left, and is not under test.
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

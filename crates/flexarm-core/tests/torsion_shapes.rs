@@ -3,8 +3,9 @@
 //! the closed-form eigenvalue of `tan(lambda) = mu / lambda` at every theta2, and the
 //! right-hand side that re-evaluates them allocates nothing.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
+use common::alloc_count::{allocations, Counting};
+
 use std::f64::consts::FRAC_PI_2;
 
 use flexarm_core::control::Passive;
@@ -15,22 +16,6 @@ use flexarm_core::model::torsion_table::{TorsionShapes, TorsionTable};
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::params::{presets, ArmParams, Payload};
 use flexarm_core::sim::ArmSystem;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -144,12 +129,12 @@ fn at_the_initial_theta2_the_right_hand_side_is_the_fixed_one() {
     let mut jac = nalgebra::DMatrix::zeros(2 * n, 2 * n);
     sys_v.rhs(0.0, &x, &mut b);
     sys_v.jacobian(0.0, &x, &mut jac);
-    let before = ALLOCATIONS.with(Cell::get);
+    let before = allocations();
     for _ in 0..10 {
         sys_v.rhs(0.0, &x, &mut b);
         sys_v.jacobian(0.0, &x, &mut jac);
     }
-    assert_eq!(ALLOCATIONS.with(Cell::get) - before, 0, "allocated");
+    assert_eq!(allocations() - before, 0, "allocated");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests: the textbook rigid two-link arm.
 #![allow(dead_code)]
 
+pub mod alloc_count;
 pub mod snapshot;
 
 use nalgebra::Matrix3;
