@@ -16,16 +16,20 @@
 //! * [`model`]: the general model. [`model::spec`] says which fields are on
 //!   (the thesis's RR, TT, TTEL, TTFEL and TFTFEL are presets), [`model::arm`]
 //!   builds an immutable [`model::arm::ArmModel`] once, [`model::kinematics`]
-//!   is the exact kinematics, [`model::geometric_jacobian`] and
-//!   [`model::jacobians`] its derivatives, [`model::mass_bias`] the mass
+//!   is the exact kinematics, [`model::geometric_jacobian`],
+//!   [`model::jacobians`] and [`model::rates`] its derivatives (pose columns,
+//!   rates and bias accelerations), [`model::support`] which coordinates move
+//!   each part of the chain, [`model::mass_bias`] the mass
 //!   matrix and bias forces from the energies, [`model::dynamics`] forward
 //!   dynamics, energy and the state Jacobian, [`model::linearize`] the
 //!   locked-joint modal analysis and [`model::observe`] the physical outputs.
 //!   Everything that touches the physics is generic over the scalar
 //!   ([`model::scalar::Real`]), so dual numbers give exact derivatives.
 //! * [`integrate`]: stiff (BDF, ESDIRK34, TR-BDF2) and explicit (Tsit45)
-//!   integrators from diffsol behind a small [`integrate::OdeSystem`] trait,
-//!   with dense output, statistics and failure reporting.
+//!   integrators from diffsol, the Verner pairs and Radau IIA from
+//!   differential-equations and, with the `cvode` feature, SUNDIALS CVODE's
+//!   variable-order Adams, behind a small [`integrate::OdeSystem`] trait, with
+//!   dense output, statistics, failure reporting and the probe behind `auto`.
 //! * [`control`]: geared DC servos and the joint control laws of the thesis
 //!   (individual joint control, gravity feedforward, nonlinear feedback,
 //!   computed torque, flexible feedback), each a [`control::Controller`]; the
@@ -34,7 +38,8 @@
 //!   quintic), and [`metrics`]: overshoot, settling, lag, end-effector
 //!   vibration and actuator use, computed from a run's samples.
 //! * [`sim`]: [`sim::simulate`] composes dynamics, a [`control::Controller`], an
-//!   integrator and an observer into a run of [`sim::Sample`]s.
+//!   integrator and an observer into a run of [`sim::Sample`]s; `auto` picks the
+//!   method by a probe of the run's first steps ([`sim::auto_method_probe`]).
 //!
 //! The modules import one way, params -> modes -> model -> {integrate, trajectory}
 //! -> control -> sim, with metrics a leaf (`docs/architecture.md`; checked by
