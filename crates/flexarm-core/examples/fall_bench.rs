@@ -4,10 +4,10 @@
 //! Jacobian evaluations, the largest joint-angle error (rad) and the largest tip-deflection
 //! error relative to the largest tip deflection of the reference.
 //! `cargo run --release -p flexarm-core --example fall_bench [-- METHOD...]`
-use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
+use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
-use flexarm_core::integrate::{Method, SolverOptions};
-use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
+use flexarm_core::integrate::Method;
+use flexarm_core::sim::{simulate, MethodChoice, SimResult};
 
 const REPEATS: usize = 5;
 
@@ -20,15 +20,7 @@ fn main() {
     };
     let (model, init) = fall_model().unwrap();
     let run = |m: Method, rtol: f64, atol: f64| -> SimResult {
-        let opts = SimOptions {
-            end_time: FALL_END_TIME,
-            output_dt: 0.002,
-            method: MethodChoice::Fixed(m),
-            solver: SolverOptions {
-                max_steps: 10_000_000,
-                ..SolverOptions::with_tolerances(rtol, atol)
-            },
-        };
+        let opts = fall_options(MethodChoice::Fixed(m), rtol, atol);
         simulate(&model, &Passive, &init, &opts).unwrap()
     };
     let reference = run(Method::Tsit45, 1e-13, 1e-15);

@@ -8,9 +8,9 @@ use std::hint::black_box;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
+use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
-use flexarm_core::integrate::{integrate_with, Method, OdeSystem, SolverOptions};
+use flexarm_core::integrate::{integrate_with, Method, OdeSystem};
 use flexarm_core::sim::{simulate, ArmSystem, MethodChoice, SimOptions};
 use nalgebra::DMatrix;
 
@@ -33,15 +33,7 @@ fn main() {
     let (model, init) = fall_model().unwrap();
     let system = ArmSystem::new(&model.dynamics, &Passive);
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
-    let opts = SimOptions {
-        end_time: FALL_END_TIME,
-        output_dt: 0.002,
-        method: MethodChoice::Auto,
-        solver: SolverOptions {
-            max_steps: 10_000_000,
-            ..SolverOptions::with_tolerances(rtol, atol)
-        },
-    };
+    let opts = fall_options(MethodChoice::Auto, rtol, atol);
     let t_out = opts.output_times();
 
     // RHS and Jacobian time on the states of a run (every output sample)

@@ -1,10 +1,9 @@
 //! Runs the fall (`scenarios/fall.toml`) `REPEATS` times with one method, for profiling
 //! (`perf record --call-graph dwarf target/release/examples/fall_run METHOD`).
 //! `cargo run --release -p flexarm-core --example fall_run -- METHOD [RTOL ATOL REPEATS]`
-use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
+use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
-use flexarm_core::integrate::SolverOptions;
-use flexarm_core::sim::{simulate, MethodChoice, SimOptions};
+use flexarm_core::sim::{simulate, MethodChoice};
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
@@ -12,15 +11,7 @@ fn main() {
     let num = |i: usize, d: f64| a.get(i).map_or(d, |s| s.parse().unwrap());
     let (rtol, atol, repeats) = (num(1, 1e-6), num(2, 1e-9), num(3, 5.0) as usize);
     let (model, init) = fall_model().unwrap();
-    let opts = SimOptions {
-        end_time: FALL_END_TIME,
-        output_dt: 0.002,
-        method,
-        solver: SolverOptions {
-            max_steps: 10_000_000,
-            ..SolverOptions::with_tolerances(rtol, atol)
-        },
-    };
+    let opts = fall_options(method, rtol, atol);
     for _ in 0..repeats {
         let r = simulate(&model, &Passive, &init, &opts).unwrap();
         println!(

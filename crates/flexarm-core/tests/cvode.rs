@@ -5,25 +5,17 @@
 mod common;
 use common::alloc_count::{allocations, Counting};
 
-use flexarm_core::benchmark::fall::{fall_model, FALL_END_TIME};
+use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
 use flexarm_core::integrate::{integrate, Method, OdeSystem, SolverOptions};
-use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
+use flexarm_core::sim::{simulate, MethodChoice, SimResult};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 fn fall(m: Method, rtol: f64, atol: f64) -> SimResult {
     let (model, init) = fall_model().unwrap();
-    let opts = SimOptions {
-        end_time: FALL_END_TIME,
-        output_dt: 0.002,
-        method: MethodChoice::Fixed(m),
-        solver: SolverOptions {
-            max_steps: 10_000_000,
-            ..SolverOptions::with_tolerances(rtol, atol)
-        },
-    };
+    let opts = fall_options(MethodChoice::Fixed(m), rtol, atol);
     simulate(&model, &Passive, &init, &opts).unwrap()
 }
 

@@ -11,7 +11,8 @@ use crate::model::spec::{ModelKind, ModelSpec};
 use crate::modes::ModeFamily;
 use crate::params::{presets, ArmParams, Hub, LinkParams, Material, Payload, Section};
 
-use crate::sim::{initial_state, InitialFlex, InitialState};
+use crate::integrate::SolverOptions;
+use crate::sim::{initial_state, InitialFlex, InitialState, MethodChoice, SimOptions};
 
 /// Simulated time of the fall (s).
 pub const FALL_END_TIME: f64 = 2.0;
@@ -60,4 +61,18 @@ pub fn fall_model() -> Result<(ArmModel, InitialState), BuildError> {
     let init = initial_state(&model, &InitialFlex::Undeformed, [0.0; 2])
         .expect("the undeformed initial state needs no solve");
     Ok((model, init))
+}
+
+/// The options of the fall's comparison runs: [`FALL_END_TIME`], output every 2 ms, the given
+/// method and tolerances, and a step limit (10 million) no method reaches on the fall.
+pub fn fall_options(method: MethodChoice, rtol: f64, atol: f64) -> SimOptions {
+    SimOptions {
+        end_time: FALL_END_TIME,
+        output_dt: 0.002,
+        method,
+        solver: SolverOptions {
+            max_steps: 10_000_000,
+            ..SolverOptions::with_tolerances(rtol, atol)
+        },
+    }
 }

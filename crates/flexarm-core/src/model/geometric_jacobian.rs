@@ -118,10 +118,24 @@ impl Geometry {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use crate::model::arm::ArmModel;
     use crate::model::spec::{ModelKind, ModelSpec};
     use crate::params::presets;
+
+    /// A generic configuration of `n` coordinates for the derivative checks: joint angles
+    /// 0.7 and -0.6 rad, elastic coordinates of a few hundredths, no two alike.
+    pub(crate) fn test_configuration(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                if i < 2 {
+                    0.7 - 1.3 * i as f64
+                } else {
+                    0.02 * (i as f64 - 4.0)
+                }
+            })
+            .collect()
+    }
 
     #[test]
     fn geometric_columns_equal_dual_number_columns() {
@@ -138,15 +152,7 @@ mod tests {
             let m = ArmModel::new(&presets::thesis(), &spec, [0.3, -0.4]).unwrap();
             let g = &m.dynamics.geometry;
             let n = m.dof();
-            let q: Vec<f64> = (0..n)
-                .map(|i| {
-                    if i < 2 {
-                        0.7 - 1.3 * i as f64
-                    } else {
-                        0.02 * (i as f64 - 4.0)
-                    }
-                })
-                .collect();
+            let q = test_configuration(n);
             let pose = g.pose(&q);
             let trig = g.angles(&q).map(|a| a.sin_cos());
             let mut cols = vec![super::PoseTangent::zero(); n];

@@ -176,15 +176,7 @@ mod tests {
             let m = ArmModel::new(&presets::thesis(), &spec, [0.3, -0.4]).unwrap();
             let g = &m.dynamics.geometry;
             let n = m.dof();
-            let q: Vec<f64> = (0..n)
-                .map(|i| {
-                    if i < 2 {
-                        0.7 - 1.3 * i as f64
-                    } else {
-                        0.02 * (i as f64 - 4.0)
-                    }
-                })
-                .collect();
+            let q = crate::model::geometric_jacobian::tests::test_configuration(n);
             let qd: Vec<f64> = (0..n).map(|i| 0.9 - 0.37 * i as f64).collect();
             let trig = g.angles(&q).map(|a| a.sin_cos());
             let mut buf = vec![num_dual::Dual2::from_re(0.0); n];
