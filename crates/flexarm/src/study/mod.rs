@@ -19,6 +19,7 @@ pub mod markdown;
 pub mod ringing;
 pub mod runner;
 pub mod shaping;
+pub mod study_files;
 pub mod thesis;
 pub mod vibration;
 

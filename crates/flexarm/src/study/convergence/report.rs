@@ -4,8 +4,6 @@
 
 use std::path::Path;
 
-use serde::Serialize;
-
 use super::cases::{Plan, FAMILIES, METHOD, RTOL};
 use super::measures::{changes, one_mode_error, shrinking, Measured, ENOUGH, QUANTITIES};
 use crate::error::CliError;
@@ -13,6 +11,7 @@ use crate::plot::{Chart, Series};
 use crate::study::figures::{payload_color, FigureSet};
 use crate::study::markdown::{num, Markdown};
 use crate::study::runner::CaseResult;
+use crate::study::study_files::{io, write_scenarios, write_summary, SummaryHeader};
 
 /// The report's file name.
 pub const REPORT: &str = "report.md";
@@ -227,20 +226,6 @@ fn verdict(md: &mut Markdown, plan: &Plan, judged: &[Judged]) {
     md.bullets(&items);
 }
 
-#[derive(Serialize)]
-struct RunRow<'a> {
-    name: &'a str,
-    sets: &'a [String],
-    scenario_sha256: &'a str,
-    status: &'a str,
-    steps: usize,
-    rhs_evals: usize,
-}
-
-fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::failure(format!("cannot write {}: {e}", path.display()))
-}
-
 /// Writes report, figures, scenarios and summary into `dir`; returns the figure count.
 pub fn write(
     dir: &Path,
@@ -298,33 +283,16 @@ pub fn write(
     md.heading(2, "Results against the mode count");
     figures(&mut md, &mut figs, plan, all)?;
     tables(&mut md, plan, all);
-    let scen = dir.join("scenarios");
-    std::fs::create_dir_all(&scen).map_err(io(&scen))?;
-    for r in runs {
-        let p = scen.join(format!("{}.toml", r.case.name));
-        std::fs::write(&p, &r.scenario_text).map_err(io(&p))?;
-    }
+    write_scenarios(dir, runs)?;
     let p = dir.join(REPORT);
     std::fs::write(&p, md.as_str()).map_err(io(&p))?;
-    let rows: Vec<RunRow> = runs
-        .iter()
-        .map(|r| RunRow {
-            name: &r.case.name,
-            sets: &r.case.sets,
-            scenario_sha256: &r.summary.scenario_sha256,
-            status: &r.summary.status,
-            steps: r.summary.stats.steps,
-            rhs_evals: r.summary.stats.rhs_evals,
-        })
-        .collect();
-    let json = serde_json::to_string_pretty(&serde_json::json!({
-        "flexarm_version": env!("CARGO_PKG_VERSION"),
-        "study": "convergence",
-        "quick": quick,
-        "runs": rows,
-    }))
-    .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
-    let p = dir.join("summary.json");
-    std::fs::write(&p, json + "\n").map_err(io(&p))?;
+    let head = SummaryHeader {
+        study: "convergence",
+        quick,
+        jobs: None,
+        started: None,
+        runs_wall_time_s: None,
+    };
+    write_summary(dir, &head, runs)?;
     Ok(figs.files().len())
 }

@@ -7,8 +7,6 @@
 use std::path::Path;
 use std::time::Instant;
 
-use serde::Serialize;
-
 use super::cases::{nominal, Plan};
 use super::measures::{reduction, RunMeasures};
 use super::modes::ModeInfo;
@@ -19,19 +17,13 @@ use crate::plot::Chart;
 use crate::study::figures::{payload_color, vibration_mm, FigureSet};
 use crate::study::markdown::{num, Markdown};
 use crate::study::runner::CaseResult;
+use crate::study::study_files::{self, io, write_scenarios, SummaryHeader};
 
 /// The report's file name.
 pub const REPORT: &str = "report.md";
 
 /// The machine-readable results.
 pub const RESULTS: &str = "results.json";
-
-/// Runs and wall times (not reproducible, kept out of the report).
-pub const SUMMARY: &str = crate::output::MARKER;
-
-fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::failure(format!("cannot write {}: {e}", path.display()))
-}
 
 fn mm(x: Option<f64>) -> String {
     num(x.map(|v| 1e3 * v), 3)
@@ -332,36 +324,8 @@ pub fn write(
         .map_err(|e| CliError::failure(format!("{RESULTS}: {e}")))?;
     let p = dir.join(RESULTS);
     std::fs::write(&p, json + "\n").map_err(io(&p))?;
-    let scen = dir.join("scenarios");
-    std::fs::create_dir_all(&scen).map_err(io(&scen))?;
-    for r in runs {
-        let p = scen.join(format!("{}.toml", r.case.name));
-        std::fs::write(&p, &r.scenario_text).map_err(io(&p))?;
-    }
+    write_scenarios(dir, runs)?;
     Ok(figs.files().len())
-}
-
-#[derive(Serialize)]
-struct RunRow<'a> {
-    name: &'a str,
-    sets: &'a [String],
-    scenario_sha256: &'a str,
-    status: &'a str,
-    method: &'a str,
-    steps: usize,
-    rhs_evals: usize,
-    wall_time_s: f64,
-}
-
-#[derive(Serialize)]
-struct StudySummary<'a> {
-    flexarm_version: &'a str,
-    study: &'a str,
-    quick: bool,
-    jobs: usize,
-    runs: Vec<RunRow<'a>>,
-    runs_wall_time_s: f64,
-    wall_time_s: f64,
 }
 
 /// Writes `summary.json`: every run's overrides, scenario hash, status and solver work,
@@ -373,29 +337,12 @@ pub fn write_summary(
     o: &Options,
     started: Instant,
 ) -> Result<(), CliError> {
-    let t = StudySummary {
-        flexarm_version: env!("CARGO_PKG_VERSION"),
+    let head = SummaryHeader {
         study: "shaping",
         quick: o.quick,
-        jobs: o.jobs,
-        runs: runs
-            .iter()
-            .map(|r| RunRow {
-                name: &r.case.name,
-                sets: &r.case.sets,
-                scenario_sha256: &r.summary.scenario_sha256,
-                status: &r.summary.status,
-                method: &r.summary.solver.method,
-                steps: r.summary.stats.steps,
-                rhs_evals: r.summary.stats.rhs_evals,
-                wall_time_s: r.summary.stats.wall_time_s,
-            })
-            .collect(),
-        runs_wall_time_s: runs_wall,
-        wall_time_s: started.elapsed().as_secs_f64(),
+        jobs: Some(o.jobs),
+        started: Some(started),
+        runs_wall_time_s: Some(runs_wall),
     };
-    let json = serde_json::to_string_pretty(&t)
-        .map_err(|e| CliError::failure(format!("{SUMMARY}: {e}")))?;
-    let p = dir.join(SUMMARY);
-    std::fs::write(&p, json + "\n").map_err(io(&p))
+    study_files::write_summary(dir, &head, runs)
 }

@@ -4,8 +4,6 @@
 use std::path::Path;
 use std::time::Instant;
 
-use serde::Serialize;
-
 use super::cases::Plan;
 use super::claims;
 use super::damping::{self, Required};
@@ -15,6 +13,7 @@ use super::{control_study, end_effector_study, payload_study, solvers, twist_stu
 use crate::error::CliError;
 use crate::study::figures::FigureSet;
 use crate::study::markdown::Markdown;
+use crate::study::study_files::{io, write_scenarios, write_summary, SummaryHeader};
 
 /// The report's file name.
 pub const REPORT: &str = "report.md";
@@ -26,28 +25,6 @@ pub const TIMING_HEADING: &str = "Timing (not reproducible)";
 pub struct Written {
     /// Number of figures.
     pub figures: usize,
-}
-
-#[derive(Serialize)]
-struct RunRow<'a> {
-    name: &'a str,
-    sets: &'a [String],
-    scenario_sha256: &'a str,
-    status: &'a str,
-    method: &'a str,
-    steps: usize,
-    rhs_evals: usize,
-    wall_time_s: f64,
-}
-
-#[derive(Serialize)]
-struct StudySummary<'a> {
-    flexarm_version: &'a str,
-    study: &'a str,
-    quick: bool,
-    jobs: usize,
-    runs: Vec<RunRow<'a>>,
-    wall_time_s: f64,
 }
 
 fn header(md: &mut Markdown, plan: &Plan, o: &Options) {
@@ -144,10 +121,6 @@ fn timing(md: &mut Markdown, timing: &Timing, res: &Results, o: &Options, starte
     md.bullets(&items);
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::failure(format!("cannot write {}: {e}", path.display()))
-}
-
 /// Writes the report, figures, scenarios and summary into `dir`.
 pub fn write(
     dir: &Path,
@@ -181,12 +154,7 @@ pub fn write(
     header(&mut top, plan, o);
     top.para(&claims::tally(&w.claims));
     w.md = top.then(w.md);
-    let scen = dir.join("scenarios");
-    std::fs::create_dir_all(&scen).map_err(io(&scen))?;
-    for r in res.all() {
-        let p = scen.join(format!("{}.toml", r.case.name));
-        std::fs::write(&p, &r.scenario_text).map_err(io(&p))?;
-    }
+    write_scenarios(dir, res.all())?;
     timing(&mut w.md, timing_info, res, o, started);
     let figures = w.figs.files().len();
     let p = dir.join(REPORT);
@@ -195,29 +163,13 @@ pub fn write(
     let heavy = plan.masses.iter().copied().fold(0.0, f64::max);
     let showcase = super::cases::case(plan, super::cases::Arm::Eccentric, heavy);
     crate::study::html::write(dir, "flexarm study thesis", w.md.as_str(), &showcase, "4. ")?;
-    let summary = StudySummary {
-        flexarm_version: env!("CARGO_PKG_VERSION"),
+    let head = SummaryHeader {
         study: "thesis",
         quick: o.quick,
-        jobs: o.jobs,
-        runs: res
-            .all()
-            .map(|r| RunRow {
-                name: &r.case.name,
-                sets: &r.case.sets,
-                scenario_sha256: &r.summary.scenario_sha256,
-                status: &r.summary.status,
-                method: &r.summary.solver.method,
-                steps: r.summary.stats.steps,
-                rhs_evals: r.summary.stats.rhs_evals,
-                wall_time_s: r.summary.stats.wall_time_s,
-            })
-            .collect(),
-        wall_time_s: started.elapsed().as_secs_f64(),
+        jobs: Some(o.jobs),
+        started: Some(started),
+        runs_wall_time_s: None,
     };
-    let json = serde_json::to_string_pretty(&summary)
-        .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
-    let p = dir.join("summary.json");
-    std::fs::write(&p, json + "\n").map_err(io(&p))?;
+    write_summary(dir, &head, res.all())?;
     Ok(Written { figures })
 }
