@@ -21,25 +21,19 @@
 //!   once into CVODE's. Every CVODE object is freed by a drop guard on every path.
 
 use std::cell::RefCell;
-use std::ffi::{c_char, c_int, c_long, c_void, CStr};
+use std::ffi::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use nalgebra::DMatrix;
 use sundials_sys as sun;
 
+use super::cvode_context::{capture_messages, create_context};
 use super::diffsol_driver::Drive;
 use super::options::SolverOptions;
 use super::solution::{panic_message, Status};
 use super::stats::SolverStats;
 use super::system::OdeSystem;
-
-// The calls below are those of SUNDIALS 6 (Debian bookworm's 6.4.1); version 7 changed the
-// context and error-handler API.
-const _: () = assert!(
-    sun::SUNDIALS_VERSION_MAJOR == 6,
-    "the cvode feature needs SUNDIALS 6 (Debian bookworm: libsundials-dev 6.4)"
-);
 
 /// What the callbacks see through CVODE's `user_data` pointer (shared: interior mutability).
 struct UserData<'s, S: OdeSystem + ?Sized> {
@@ -125,29 +119,6 @@ unsafe extern "C" fn jacobian_callback<S: OdeSystem + ?Sized>(
         out.iter().all(|v| v.is_finite())
     }));
     callback_flag(data, result)
-}
-
-/// Keeps CVODE's messages (instead of printing them to stderr) for the failure reason.
-unsafe extern "C" fn error_handler<S: OdeSystem + ?Sized>(
-    _code: c_int,
-    _module: *const c_char,
-    function: *const c_char,
-    msg: *mut c_char,
-    user_data: *mut c_void,
-) {
-    let data = &*(user_data as *const UserData<'_, S>);
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            CStr::from_ptr(p).to_string_lossy().into_owned()
-        }
-    };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Ok(mut m) = data.message.try_borrow_mut() {
-            *m = format!("{}: {}", text(function), text(msg));
-        }
-    }));
 }
 
 /// Owns the CVODE objects of one run and frees them on drop (null members are skipped).
@@ -269,10 +240,7 @@ fn setup<S: OdeSystem + ?Sized>(
     // created just before and checked non-null; `ud` outlives `cv` (the caller declares
     // `data` first).
     unsafe {
-        check(
-            "SUNContext_Create",
-            sun::SUNContext_Create(ptr::null_mut(), &mut cv.ctx),
-        )?;
+        check("SUNContext_Create", create_context(&mut cv.ctx))?;
         cv.y = sun::N_VNew_Serial(len, cv.ctx);
         not_null("N_VNew_Serial", cv.y.is_null())?;
         cv.dky = sun::N_VNew_Serial(len, cv.ctx);
@@ -281,10 +249,7 @@ fn setup<S: OdeSystem + ?Sized>(
         cv.mem = sun::CVodeCreate(sun::CV_ADAMS as c_int, cv.ctx);
         not_null("CVodeCreate", cv.mem.is_null())?;
         let mem = cv.mem;
-        check(
-            "CVodeSetErrHandlerFn",
-            sun::CVodeSetErrHandlerFn(mem, Some(error_handler::<S>), ud),
-        )?;
+        capture_messages(cv.ctx, mem, &data.message).or_else(|(what, flag)| check(what, flag))?;
         check(
             "CVodeInit",
             sun::CVodeInit(mem, Some(rhs_callback::<S>), span[0], cv.y),

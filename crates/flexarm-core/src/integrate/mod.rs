@@ -26,6 +26,8 @@
 //! measured costs.
 
 #[cfg(feature = "cvode")]
+mod cvode_context;
+#[cfg(feature = "cvode")]
 mod cvode_driver;
 mod diffsol_driver;
 mod equations;

@@ -167,3 +167,48 @@ fn a_panic_in_a_callback_is_a_failure_with_the_samples_so_far() {
         }
     }
 }
+
+/// Returns NaN from its 50th right-hand-side call on: recoverable for CVODE every time, so
+/// it retries at the same time with smaller steps until it gives up.
+struct NanAfter {
+    calls: Cell<usize>,
+}
+
+impl OdeSystem for NanAfter {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.calls.set(self.calls.get() + 1);
+        Oscillator::undamped(10.0).rhs(t, x, dx);
+        if self.calls.get() >= 50 {
+            dx[1] = f64::NAN;
+        }
+    }
+    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
+        Oscillator::undamped(10.0).jacobian(t, x, jac);
+    }
+}
+
+/// CVODE's own message reaches the failure reason through the error handler (SUNDIALS 6:
+/// `CVodeSetErrHandlerFn`; 7: the handler pushed on the context), after the flag in words.
+#[test]
+fn cvode_own_message_is_in_the_failure_reason() {
+    let t = linspace(0.0, 1.0, 11);
+    for m in CVODE {
+        let sys = NanAfter {
+            calls: Cell::new(0),
+        };
+        let s = integrate(&sys, m, &[1.0, 0.0], &t, &SolverOptions::default()).unwrap();
+        let Status::Failed { time, reason } = &s.status else {
+            panic!("{m}: expected failure, got {:?}", s.status)
+        };
+        println!("{m}: failed at {time}: {reason}");
+        assert!(*time > 0.0 && *time < 1.0, "{m}: failed at {time}");
+        assert!(
+            reason.contains("repeated recoverable right-hand-side failures")
+                && reason.contains("repeated recoverable right-hand side function errors."),
+            "{m}: {reason}"
+        );
+    }
+}
