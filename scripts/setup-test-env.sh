@@ -6,26 +6,31 @@ cd "$(dirname "$0")/.."
 command -v cargo >/dev/null || { echo "cargo not found: install the Rust toolchain" >&2; exit 1; }
 cargo --version
 
-# SUNDIALS CVODE for the optional `adams` method (cargo feature `cvode`, on in the Rust tests
-# of scripts/test-all.sh and in the Python wheel below, so that the command line and the
-# package the tests compare are the same build): Debian's libsundials-dev (6.4) and
-# libclang-dev (for bindgen); skipped when both are installed. The plain build
-# (`cargo run --release`) needs neither.
+# SUNDIALS CVODE for the optional `adams` method. The Rust tests of scripts/test-all.sh and
+# the Python wheel below use the cargo feature `cvode-vendored` (the SUNDIALS 7 bundled with
+# sundials-sys, compiled optimized by CMake and linked statically), so that the command line
+# and the package the tests compare are the same build; that needs cmake and libclang-dev
+# (bindgen). The feature `cvode` (Debian's libsundials-dev 6.4, built without optimization)
+# is still linted by test-all.sh, so its package is installed too. Skipped when all are
+# installed. The plain build (`cargo run --release`) needs none of them.
 installed() { [ "$(dpkg-query -W -f='${Status}' "$1" 2>/dev/null)" = "install ok installed" ]; }
-if ! installed libsundials-dev || ! installed libclang-dev; then
+packages=(cmake libclang-dev libsundials-dev)
+missing=()
+for p in "${packages[@]}"; do installed "$p" || missing+=("$p"); done
+if [ "${#missing[@]}" -gt 0 ]; then
     if command -v apt-get >/dev/null; then
         SUDO=""
         [ "$(id -u)" -eq 0 ] || SUDO="sudo"
         $SUDO apt-get update -qq
         DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
-            libsundials-dev libclang-dev
+            "${missing[@]}"
     else
-        echo "libsundials-dev and libclang-dev not found and apt-get not available:" \
-            "install SUNDIALS 6 and libclang for the cvode feature" >&2
+        echo "${missing[*]} not found and apt-get not available: install CMake, libclang" \
+            "and SUNDIALS 6 for the cvode features" >&2
         exit 1
     fi
 fi
-echo "SUNDIALS $(sed -n 's/^#define SUNDIALS_VERSION "\(.*\)"$/\1/p' /usr/include/sundials/sundials_config.h)"
+echo "system SUNDIALS $(sed -n 's/^#define SUNDIALS_VERSION "\(.*\)"$/\1/p' /usr/include/sundials/sundials_config.h)"
 
 # Python: a virtual environment in .venv with the pinned test requirements and the
 # flexarm package built from crates/flexarm-py (by maturin, into target/wheels). Each step
@@ -52,10 +57,10 @@ pkg_sum=$(find "${pkg_inputs[@]}" -type f -not -path '*/__pycache__/*' -print0 |
 if [ "$(cat .venv/.flexarm-package.sha256 2>/dev/null)" != "$pkg_sum" ] \
   || ! .venv/bin/python -c 'import flexarm' 2>/dev/null; then
   rm -rf target/wheels
-  # With `cvode` the wheel links the system's SUNDIALS: it is a local test build, tagged
-  # plain `linux` and not repaired into a portable manylinux wheel.
+  # A local test build (with `cvode-vendored`, SUNDIALS linked statically), tagged plain
+  # `linux` and not repaired into a manylinux wheel.
   .venv/bin/maturin build --release --quiet --manifest-path crates/flexarm-py/Cargo.toml \
-    --features cvode --compatibility linux --auditwheel skip \
+    --features cvode-vendored --compatibility linux --auditwheel skip \
     --interpreter .venv/bin/python --out target/wheels
   .venv/bin/python -m pip install --quiet --no-deps --force-reinstall target/wheels/flexarm-*.whl
   echo "$pkg_sum" > .venv/.flexarm-package.sha256

@@ -7,14 +7,16 @@ bash scripts/setup-test-env.sh
 
 # Rust: unit, integration and doc tests of every crate. The command line turns on the
 # core's `serde` feature, so the core's tests here include its serde round trips; the
-# `cvode` feature (the `adams` method, SUNDIALS from the setup script) is on too.
-cargo test --workspace --release --features flexarm/cvode
+# `adams` method is on too, with the bundled SUNDIALS 7 (`cvode-vendored`).
+cargo test --workspace --release --features flexarm/cvode-vendored
 
-# Lints, with every feature (`cvode` included) and with the core on its own (no `serde`,
-# no `cvode`: selecting only flexarm-core keeps the command line's features out of its
-# build).
+# Lints, with every feature (`cvode-vendored` included), with the core on its own (no
+# `serde`, no `cvode`: selecting only flexarm-core keeps the command line's features out of
+# its build), and with the core on the system's SUNDIALS 6 (`cvode`), whose branch of
+# integrate/cvode_context.rs the other two do not compile.
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 cargo clippy -p flexarm-core --all-targets -- -D warnings
+cargo clippy -p flexarm-core --all-targets --features cvode -- -D warnings
 
 # Python: the flexarm package (installed into .venv by the setup script) against the
 # command line just built (target/release/flexarm). Exit code 5 means pytest found no

@@ -159,8 +159,9 @@ pub(crate) fn needs_cvode_feature(name: &str) -> bool {
 
 /// Why a CVODE name is refused by a build without the `cvode` feature (with how to enable it).
 pub const CVODE_MISSING: &str = "this build lacks the `cvode` feature (SUNDIALS CVODE); \
-    rebuild with `--features cvode` after installing the Debian packages libsundials-dev and \
-    libclang-dev (docs/integrators.md)";
+    rebuild with `--features cvode-vendored` (the bundled SUNDIALS; needs CMake and \
+    libclang-dev) or `--features cvode` (the Debian packages libsundials-dev and libclang-dev; \
+    docs/integrators.md)";
 
 impl fmt::Display for ParseMethodError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
