@@ -2,15 +2,22 @@
 //! in simulated seconds per unit of counted work, its probe work, whether it was dropped),
 //! the pick, and the probe's work and wall time against the former probe (each of `rk`,
 //! `bdf`, `esdirk34` run twice from t0, to 150 and to 300 steps), timed back to back.
-//! `cargo run --release -p flexarm-core --example probe_cases [-- --quick]`
+//! With `--whole`, also the whole `auto` run's counted work (the probe's, plus the chosen
+//! method's own run unless its probe completed the run) against the cheapest candidate's
+//! whole run.
+//! `cargo run --release -p flexarm-core --example probe_cases [-- --quick] [-- --whole]`
 use std::time::Instant;
 
 use flexarm_core::benchmark::cases::cases;
 use flexarm_core::integrate::{integrate, Method, SolverOptions};
-use flexarm_core::sim::{auto_method_probe, auto_probe_costs, ArmSystem, AUTO_PROBE_STEPS};
+use flexarm_core::sim::{
+    auto_method_probe, auto_probe_costs, ArmSystem, AUTO_CANDIDATES, AUTO_PROBE_STEPS,
+};
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    let whole = std::env::args().any(|a| a == "--whole");
+    let mut within = 0;
     let (mut old_sum, mut new_sum) = (0.0, 0.0);
     for c in cases(quick) {
         let system = ArmSystem::new(&c.model.dynamics, c.controller.as_ref());
@@ -63,6 +70,34 @@ fn main() {
                 if r.over_budget { " dropped" } else { "" }
             );
         }
+        if whole {
+            let run = |m: Method| {
+                c.controller.reset();
+                let s = integrate(&system, m, &x0, &span, &c.options.solver).unwrap();
+                costs.work(m, &s.stats)
+            };
+            let runs: Vec<(Method, f64)> = AUTO_CANDIDATES.iter().map(|&m| (m, run(m))).collect();
+            let cheapest = runs.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+            let chosen = results.iter().find(|r| r.method == pick);
+            let rerun = match chosen.and_then(|r| r.run_stats.as_ref()) {
+                Some(_) => 0.0,
+                None => runs.iter().find(|r| r.0 == pick).map_or(0.0, |r| r.1),
+            };
+            let ratio = (new_work + rerun) / cheapest;
+            within += usize::from(ratio <= 1.3);
+            println!(
+                "    whole auto run {:.0} ({}), cheapest {cheapest:.0}: {ratio:.2} x; {runs:?}",
+                new_work + rerun,
+                if rerun == 0.0 {
+                    "probe was the run"
+                } else {
+                    "probe + run"
+                }
+            );
+        }
+    }
+    if whole {
+        println!("whole auto run within 1.3 x of the cheapest candidate in {within} cases");
     }
     println!(
         "all cases: probe wall {:.1} ms against the former {:.1} ms ({:.2} x)",

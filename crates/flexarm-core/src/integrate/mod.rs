@@ -43,7 +43,9 @@ use std::ops::ControlFlow;
 
 pub use method::{Method, ParseMethodError, CVODE_MISSING};
 pub use options::{SolverOptions, MIN_RTOL};
-pub use probe::{fastest, probe, probe_one, Mark, ProbeCosts, ProbeResult, ProbeWindow};
+pub use probe::{
+    fastest, probe, probe_one, probe_one_into, Mark, ProbeCosts, ProbeResult, ProbeWindow,
+};
 pub use run::STEP_COLLAPSE;
 pub use solution::{IntegrateError, RunReport, Solution, Status};
 pub use stats::SolverStats;

@@ -59,6 +59,15 @@ pub struct ProbeResult {
     /// The window the rate was measured on: its start and end times (s) and the work
     /// between them (RHS evaluations); `None` without a rate.
     pub window: Option<([f64; 2], f64)>,
+    /// Counted work from t0 to the window's end (RHS evaluations; `work` unless the run went
+    /// on past its window, see [`ProbeWindow::run_on`]).
+    pub window_end_work: f64,
+    /// Time (s) and counted work after every accepted step up to the window's end: the pace
+    /// a later candidate is held to ([`ProbeWindow::pace`]).
+    pub profile: Vec<(f64, f64)>,
+    /// The run's statistics when the probe run completed the whole span: it was a whole run
+    /// (same output times and sink as one), so its output is the run's own.
+    pub run_stats: Option<SolverStats>,
 }
 
 impl ProbeCosts {
@@ -89,6 +98,9 @@ impl ProbeResult {
             work: 0.0,
             over_budget: true,
             window: None,
+            window_end_work: 0.0,
+            profile: Vec::new(),
+            run_stats: None,
         }
     }
 }
@@ -130,7 +142,7 @@ pub enum Mark {
 
 /// The window a probe run is rated on and what it may spend.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ProbeWindow {
+pub struct ProbeWindow<'p> {
     /// The checkpoint.
     pub start: Mark,
     /// Where the run stops.
@@ -145,9 +157,23 @@ pub struct ProbeWindow {
     /// a long run affords a longer look, and later steps are more like the run's own.
     /// 0 for a fixed window.
     pub grow_share: f64,
+    /// At the window's end, when the work inside the window is at most `run_on` times
+    /// `window_budget` (a clear lead), the run is not stopped but goes on to the end of the
+    /// span, rated on the window: if it is chosen, its output is the run's own. 0: stop.
+    pub run_on: f64,
+    /// The leader's `(time, work)` after each of its steps ([`ProbeResult::profile`]); the
+    /// run is dropped when its work at a time passes `pace_allowance` times the leader's
+    /// work there (linear between the leader's steps; the leader's last pace beyond them).
+    /// Empty: no pace.
+    pub pace: &'p [(f64, f64)],
+    /// See `pace`.
+    pub pace_allowance: f64,
+    /// The leader's work taken at any time is at least this (RHS evaluations): a leader
+    /// that starts cheap and slows later does not drop a candidate on its start-up.
+    pub pace_floor: f64,
 }
 
-impl ProbeWindow {
+impl ProbeWindow<'static> {
     /// Checkpoint at `k` accepted steps, stop at `2 k`, no budget.
     pub fn steps(k: usize) -> Self {
         let k = k.max(1);
@@ -157,8 +183,29 @@ impl ProbeWindow {
             budget: f64::INFINITY,
             window_budget: f64::INFINITY,
             grow_share: 0.0,
+            run_on: 0.0,
+            pace: &[],
+            pace_allowance: f64::INFINITY,
+            pace_floor: 0.0,
         }
     }
+}
+
+/// The leader's work (RHS evaluations) at time `t` (s) from its `(time, work)` profile:
+/// linear between its steps, at its mean pace past its last one; infinite without one.
+fn pace_at(profile: &[(f64, f64)], t: f64) -> f64 {
+    let Some(&(tl, wl)) = profile.last() else {
+        return f64::INFINITY;
+    };
+    let i = profile.partition_point(|&(tp, _)| tp < t);
+    if i == 0 {
+        return profile[0].1;
+    }
+    if i == profile.len() {
+        return if tl > 0.0 { wl * t / tl } else { wl };
+    }
+    let ((ta, wa), (tb, wb)) = (profile[i - 1], profile[i]);
+    wa + (wb - wa) * (t - ta) / (tb - ta)
 }
 
 /// Probes `method` on `system` over `span = [t0, t_end]`: one run from `x0`, rated between
@@ -169,9 +216,31 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
     x0: &[f64],
     span: [f64; 2],
     options: &SolverOptions,
-    window: &ProbeWindow,
+    window: &ProbeWindow<'_>,
     costs: &ProbeCosts,
 ) -> ProbeResult {
+    let mut sink = |_: f64, _: &[f64]| ControlFlow::Continue(());
+    probe_one_into(system, method, x0, &span, options, window, costs, &mut sink)
+}
+
+/// [`probe_one`] as a whole run: output times `t_out` (the span is `t_out[0]` to its last)
+/// and every sample handed to `sink`, exactly as `integrate_with` would, so that a probe run
+/// that completes is the run itself ([`ProbeResult::run_stats`]).
+#[allow(clippy::too_many_arguments)]
+pub fn probe_one_into<S: OdeSystem + ?Sized>(
+    system: &S,
+    method: Method,
+    x0: &[f64],
+    t_out: &[f64],
+    options: &SolverOptions,
+    window: &ProbeWindow<'_>,
+    costs: &ProbeCosts,
+    sink: &mut dyn FnMut(f64, &[f64]) -> ControlFlow<()>,
+) -> ProbeResult {
+    let span = [
+        t_out.first().copied().unwrap_or(0.0),
+        t_out.last().copied().unwrap_or(0.0),
+    ];
     let counted = Counting {
         inner: system,
         rhs: Cell::new(0),
@@ -187,16 +256,23 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
         };
         costs.work(method, &s)
     };
-    // (time, work) at the checkpoint and at the last step seen
+    // (time, work) at the checkpoint and at the last step seen; once rated and running on,
+    // the window's (t1, w1, t2, w2)
     let mut first: Option<(f64, f64)> = None;
     let mut last = (span[0], 1.0);
+    let mut rated: Option<(f64, f64, f64, f64)> = None;
+    let mut profile: Vec<(f64, f64)> = Vec::new();
     let mut over_budget = false;
     let mut end = window.end;
     let len = span[1] - span[0];
     let mut on_step = |steps: usize, t: f64, lu: usize| {
+        if rated.is_some() {
+            return ControlFlow::Continue(());
+        }
         let w = work_at(steps, lu);
         let prev = last;
         last = (t, w);
+        profile.push((t, w));
         if first.is_none() {
             match window.start {
                 Mark::Steps(k) if steps >= k => first = Some((t, w)),
@@ -215,24 +291,31 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
                     first = Some((t, w));
                     end = Mark::Steps(2 * n);
                 }
+                _ if t > t1 && w - w1 <= window.run_on * window.window_budget => {
+                    rated = Some((t1, w1, t, w));
+                    return ControlFlow::Continue(());
+                }
                 _ => return ControlFlow::Break(()),
             }
         }
         let in_window = first.map_or(0.0, |(_, w1)| w - w1);
-        if w > window.budget || in_window > window.window_budget {
+        if w > window.budget
+            || in_window > window.window_budget
+            || w > window.pace_allowance * pace_at(window.pace, t).max(window.pace_floor)
+        {
             over_budget = true;
             return ControlFlow::Break(());
         }
         ControlFlow::Continue(())
     };
-    let mut sink = |_: f64, _: &[f64]| ControlFlow::Continue(());
+    let mut forward = |t: f64, x: &[f64]| sink(t, x);
     let report = run(
         &counted,
         method,
         x0,
-        &span,
+        t_out,
         options,
-        &mut sink,
+        &mut forward,
         Some(&mut on_step),
     );
     let mut out = ProbeResult {
@@ -242,11 +325,15 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
         work: 0.0,
         over_budget,
         window: None,
+        window_end_work: 0.0,
+        profile,
+        run_stats: None,
     };
     let Ok(report) = report else {
         return out;
     };
     out.work = costs.work(method, &report.stats);
+    out.window_end_work = out.work;
     let (t2, w2) = last;
     let mut rate_between = |(t1, w1): (f64, f64)| {
         if w2 > w1 && t2 > t1 {
@@ -257,8 +344,18 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
     match report.status {
         Status::Complete => {
             out.reach = Some(len);
-            out.rate = Some(len / out.work);
-            out.window = Some((span, out.work));
+            out.run_stats = Some(report.stats);
+            match rated {
+                Some((t1, w1, t2, w2)) => {
+                    out.rate = Some((t2 - t1) / (w2 - w1));
+                    out.window = Some(([t1, t2], w2 - w1));
+                    out.window_end_work = w2;
+                }
+                None => {
+                    out.rate = Some(len / out.work);
+                    out.window = Some((span, out.work));
+                }
+            }
         }
         Status::Stopped { .. } => {
             out.reach = Some(t2 - span[0]);
@@ -271,7 +368,14 @@ pub fn probe_one<S: OdeSystem + ?Sized>(
             out.reach = Some(t2 - span[0]);
             first.map(&mut rate_between);
         }
-        Status::Failed { .. } => {}
+        // rated on its window, it failed running on: the rate stands (the run fails alike)
+        Status::Failed { .. } => {
+            if let Some((t1, w1, t2, w2)) = rated {
+                out.rate = Some((t2 - t1) / (w2 - w1));
+                out.window = Some(([t1, t2], w2 - w1));
+                out.window_end_work = w2;
+            }
+        }
     }
     out
 }

@@ -15,11 +15,13 @@
 //! again from t0 (its probe is not continued: the probe runs see no output times and no
 //! observer), so `auto` costs the probe's work plus the chosen method's own run.
 
+use std::ops::ControlFlow;
+
 use super::arm_system::ArmSystem;
 use super::initial::InitialState;
 use crate::control::Controller;
 use crate::integrate::{
-    fastest, probe_one, Mark, Method, ProbeCosts, ProbeResult, ProbeWindow, SolverOptions,
+    fastest, probe_one_into, Mark, Method, ProbeCosts, ProbeResult, ProbeWindow, SolverOptions,
 };
 use crate::model::arm::ArmModel;
 
@@ -81,6 +83,32 @@ pub fn auto_probe_costs(n: usize) -> ProbeCosts {
     }
 }
 
+/// A later candidate is dropped when its work at a time passes [`AUTO_STARTUP_ALLOWANCE`]
+/// times the best candidate's work at that time, or that times this share of the best
+/// candidate's work to its window's end, whichever is more.
+pub const AUTO_PACE_FLOOR: f64 = 0.3;
+
+/// A later candidate that is ahead at the window's end with at most this share of the best
+/// candidate's work over the window (a lead of 2 x or more) is not stopped but runs on to
+/// the end: if it is chosen its probe is the run.
+pub const AUTO_RUN_ON: f64 = 0.5;
+
+/// Where the samples of `auto`'s probe runs go: every probe run is a whole run (output
+/// times and sink of the run), so one that completes and is chosen need not run again.
+pub trait ProbeSink {
+    /// One output sample of the current probe run; as the sink of `integrate_with`.
+    fn sample(&mut self, t: f64, x: &[f64]) -> ControlFlow<()>;
+    /// The current probe run ended with `result`; the next one starts from t0.
+    fn finished(&mut self, result: &ProbeResult);
+}
+
+impl ProbeSink for () {
+    fn sample(&mut self, _: f64, _: &[f64]) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    fn finished(&mut self, _: &ProbeResult) {}
+}
+
 /// Probes every method of [`AUTO_CANDIDATES`] on the run from `init` over `[0, end_time]`
 /// (s) with the run's solver options (same system, tolerances and span), as the module documentation describes; the results in the candidates' order
 /// (a candidate dropped before its window ends has no rate). The controller is reset
@@ -92,11 +120,24 @@ pub fn auto_probe<C: Controller + ?Sized>(
     end_time: f64,
     solver: &SolverOptions,
 ) -> Vec<ProbeResult> {
+    auto_probe_into(model, controller, init, &[0.0, end_time], solver, &mut ())
+}
+
+/// [`auto_probe`] with the run's output times `t_out` (from 0 s) and its samples handed to
+/// `sink` (see [`ProbeSink`]).
+pub fn auto_probe_into<C: Controller + ?Sized>(
+    model: &ArmModel,
+    controller: &C,
+    init: &InitialState,
+    t_out: &[f64],
+    solver: &SolverOptions,
+    sink: &mut dyn ProbeSink,
+) -> Vec<ProbeResult> {
     let system = ArmSystem::new(&model.dynamics, controller)
         .with_link1_torsion(model.link1_torsion.as_ref());
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
-    let span = [0.0, end_time];
+    let span_start = t_out.first().copied().unwrap_or(0.0);
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());
     for &m in &AUTO_CANDIDATES {
         // the best so far sets the window and the budgets
@@ -106,25 +147,45 @@ pub fn auto_probe<C: Controller + ?Sized>(
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         let window = match best.and_then(|b| b.window.map(|w| (b, w))) {
-            Some((b, ([t1, t2], window_work))) => ProbeWindow {
-                start: Mark::Time(t1),
-                end: Mark::Time(t2),
-                // a run that completed sets a hard bound; a window leaves room for start-up
-                budget: if b.reach == Some(end_time) {
-                    b.work
-                } else {
-                    AUTO_STARTUP_ALLOWANCE * b.work
-                },
-                window_budget: window_work,
-                grow_share: 0.0,
-            },
+            Some((b, ([t1, t2], window_work))) => {
+                // a run that completed inside its window sets a hard bound; a window leaves
+                // room for start-up
+                let whole = t1 <= span_start;
+                ProbeWindow {
+                    start: Mark::Time(t1),
+                    end: Mark::Time(t2),
+                    budget: if whole {
+                        b.work
+                    } else {
+                        AUTO_STARTUP_ALLOWANCE * b.window_end_work
+                    },
+                    window_budget: window_work,
+                    grow_share: 0.0,
+                    run_on: AUTO_RUN_ON,
+                    pace: &b.profile,
+                    pace_allowance: AUTO_STARTUP_ALLOWANCE,
+                    pace_floor: AUTO_PACE_FLOOR * b.window_end_work,
+                }
+            }
             None => ProbeWindow {
                 grow_share: AUTO_PROBE_SHARE,
                 ..ProbeWindow::steps(AUTO_PROBE_STEPS)
             },
         };
         controller.reset();
-        results.push(probe_one(&system, m, &x0, span, solver, &window, &costs));
+        let mut forward = |t: f64, x: &[f64]| sink.sample(t, x);
+        let r = probe_one_into(
+            &system,
+            m,
+            &x0,
+            t_out,
+            solver,
+            &window,
+            &costs,
+            &mut forward,
+        );
+        sink.finished(&r);
+        results.push(r);
     }
     controller.reset();
     results
@@ -140,8 +201,20 @@ pub fn auto_method_probe<C: Controller + ?Sized>(
     end_time: f64,
     solver: &SolverOptions,
 ) -> (Method, f64, Vec<ProbeResult>) {
+    auto_method_probe_into(model, controller, init, &[0.0, end_time], solver, &mut ())
+}
+
+/// [`auto_method_probe`] with the run's output times and a sink ([`auto_probe_into`]).
+pub fn auto_method_probe_into<C: Controller + ?Sized>(
+    model: &ArmModel,
+    controller: &C,
+    init: &InitialState,
+    t_out: &[f64],
+    solver: &SolverOptions,
+    sink: &mut dyn ProbeSink,
+) -> (Method, f64, Vec<ProbeResult>) {
     let start = std::time::Instant::now();
-    let results = auto_probe(model, controller, init, end_time, solver);
+    let results = auto_probe_into(model, controller, init, t_out, solver, sink);
     let method = if results.iter().all(|r| r.rate.is_none()) {
         auto_method(model, &init.q, solver.rtol)
     } else {

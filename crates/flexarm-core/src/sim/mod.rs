@@ -13,8 +13,9 @@ pub mod validity;
 
 pub use arm_system::ArmSystem;
 pub use auto::{
-    auto_method, auto_method_probe, auto_probe, auto_probe_costs, AUTO_CANDIDATES,
-    AUTO_PROBE_SHARE, AUTO_PROBE_STEPS, AUTO_STARTUP_ALLOWANCE,
+    auto_method, auto_method_probe, auto_method_probe_into, auto_probe, auto_probe_costs,
+    auto_probe_into, ProbeSink, AUTO_CANDIDATES, AUTO_PACE_FLOOR, AUTO_PROBE_SHARE,
+    AUTO_PROBE_STEPS, AUTO_RUN_ON, AUTO_STARTUP_ALLOWANCE,
 };
 pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::{Sample, SampleColumn, N_COLUMNS};

@@ -5,18 +5,20 @@ use std::ops::ControlFlow;
 use std::str::FromStr;
 
 use super::arm_system::{drive_state, ArmSystem};
-use super::auto::auto_method_probe;
+use super::auto::{auto_method_probe_into, ProbeSink};
 use super::initial::InitialState;
 use super::sample::Sample;
 use crate::control::ActuatorState;
 use crate::control::Controller;
 use crate::integrate::{
-    integrate_with, IntegrateError, Method, SolverOptions, SolverStats, Status,
+    integrate_with, IntegrateError, Method, ProbeResult, RunReport, SolverOptions, SolverStats,
+    Status,
 };
 use crate::model::arm::ArmModel;
+use crate::model::dynamics::{Dynamics, Workspace};
 
 /// A method by name, or `auto` (chosen by a probe of the run's first steps, see
-/// [`auto_method_probe`]).
+/// [`auto_method_probe`](super::auto_method_probe)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MethodChoice {
     /// Pick by probing the candidates on the run's first steps.
@@ -197,69 +199,46 @@ pub fn simulate<C: Controller + ?Sized>(
 ) -> Result<SimResult, SimError> {
     opts.validate()?;
     let d = &model.dynamics;
-    let n = d.dof();
-    let (method, probe_time) = match opts.method {
-        MethodChoice::Fixed(m) => (m, 0.0),
+    let t_out = opts.output_times();
+    let mut rec = Recorder::new(d, controller, t_out.len());
+    let (method, probe_time, kept) = match opts.method {
+        MethodChoice::Fixed(m) => (m, 0.0, None),
         MethodChoice::Auto => {
             let (m, time, _) =
-                auto_method_probe(model, controller, init, opts.end_time, &opts.solver);
-            (m, time)
+                auto_method_probe_into(model, controller, init, &t_out, &opts.solver, &mut rec);
+            // a chosen candidate whose probe completed the run was the run itself
+            let kept = rec.kept.take().filter(|k| k.0 == m);
+            (m, time, kept)
         }
     };
     controller.reset(); // the probe must leave no held command behind
     let system = ArmSystem::new(d, controller).with_link1_torsion(model.link1_torsion.as_ref());
-    let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
-    let mut ws = d.workspace();
-    let t_out = opts.output_times();
-    let (mut samples, mut states) = (
-        Vec::with_capacity(t_out.len()),
-        Vec::with_capacity(t_out.len()),
-    );
-    let mut max_kinetic = 0.0_f64;
-    let (mut qs, mut qds, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let observer = |t: f64, x: &[f64]| {
-        let (q, qd) = x.split_at(n);
-        // A kinematic drive's torque is what the dynamics needs along the reference.
-        let tau = match controller.prescribed(t) {
-            Some(r) => {
-                let accel = drive_state(d, &r, q, qd, &mut qs, &mut qds);
-                d.forward_driven(&qs, &qds, [0.0; 2], accel, &mut ws, &mut qdd)
-                    .unwrap_or([f64::NAN; 2])
+    let report = match kept {
+        Some((_, stats, out)) => {
+            rec.out = out;
+            RunReport {
+                samples: rec.out.samples.len(),
+                stats: SolverStats {
+                    wall_time_s: 0.0,
+                    ..stats
+                },
+                status: Status::Complete,
             }
-            None => controller.torques(t, q, qd),
-        };
-        let o = d.observe(q);
-        let energy = d.energy(q, qd, &mut ws);
-        max_kinetic = max_kinetic.max(energy.kinetic);
-        let (r_angle, r_rate) = controller
-            .reference_at(t)
-            .map_or(([f64::NAN; 2], [f64::NAN; 2]), |r| (r.angle, r.rate));
-        let drives = controller.drives(t, q, qd);
-        let per_joint =
-            |f: fn(&ActuatorState) -> f64| drives.map_or([f64::NAN; 2], |a| [f(&a[0]), f(&a[1])]);
-        let saturated = drives.map_or([false; 2], |a| [a[0].saturated, a[1].saturated]);
-        samples.push(Sample {
-            t,
-            theta: [q[0], q[1]],
-            dtheta: [qd[0], qd[1]],
-            w_tip: o.tip_deflection,
-            eta_tip: o.tip_twist,
-            ee: o.end_effector.into(),
-            ee_dev: o.deviation(),
-            tau,
-            energy: energy.total(),
-            u_tip: [0, 1].map(|l| d.geometry.tip_foreshortening(l, q)),
-            theta_ref: r_angle,
-            dtheta_ref: r_rate,
-            voltage: per_joint(|a| a.voltage),
-            motor_torque: per_joint(|a| a.motor_torque),
-            saturated,
-        });
-        states.push(x.to_vec());
-        ControlFlow::Continue(())
+        }
+        None => {
+            rec.clear();
+            let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
+            integrate_with(&system, method, &x0, &t_out, &opts.solver, |t, x| {
+                rec.sample(t, x)
+            })
+            .map_err(SimError::Integrate)?
+        }
     };
-    let report = integrate_with(&system, method, &x0, &t_out, &opts.solver, observer)
-        .map_err(SimError::Integrate)?;
+    let Recorded {
+        samples,
+        states,
+        max_kinetic,
+    } = rec.out;
     let mut stats = report.stats;
     stats.wall_time_s += probe_time;
     let energy = energy_drift(&samples, max_kinetic);
@@ -283,6 +262,113 @@ pub fn simulate<C: Controller + ?Sized>(
         status,
         energy,
     })
+}
+
+/// What the observer has recorded of one run.
+#[derive(Default)]
+struct Recorded {
+    samples: Vec<Sample>,
+    states: Vec<Vec<f64>>,
+    /// Largest kinetic energy (J) over the samples.
+    max_kinetic: f64,
+}
+
+/// The observer of a run: turns each output state into a [`Sample`]. As `auto`'s probe sink
+/// it keeps the output of a probe run that completed (method, statistics, output).
+struct Recorder<'a, C: Controller + ?Sized> {
+    d: &'a Dynamics,
+    controller: &'a C,
+    ws: Workspace,
+    scratch: [Vec<f64>; 3],
+    capacity: usize,
+    out: Recorded,
+    kept: Option<(Method, SolverStats, Recorded)>,
+}
+
+impl<'a, C: Controller + ?Sized> Recorder<'a, C> {
+    fn new(d: &'a Dynamics, controller: &'a C, capacity: usize) -> Self {
+        let n = d.dof();
+        Self {
+            d,
+            controller,
+            ws: d.workspace(),
+            scratch: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            capacity,
+            out: Recorded::default(),
+            kept: None,
+        }
+    }
+
+    fn clear(&mut self) {
+        self.out.samples.clear();
+        self.out.states.clear();
+        self.out.max_kinetic = 0.0;
+    }
+
+    fn sample(&mut self, t: f64, x: &[f64]) -> ControlFlow<()> {
+        let (d, controller) = (self.d, self.controller);
+        let n = d.dof();
+        let (q, qd) = x.split_at(n);
+        let [qs, qds, qdd] = &mut self.scratch;
+        let ws = &mut self.ws;
+        // A kinematic drive's torque is what the dynamics needs along the reference.
+        let tau = match controller.prescribed(t) {
+            Some(r) => {
+                let accel = drive_state(d, &r, q, qd, qs, qds);
+                d.forward_driven(qs, qds, [0.0; 2], accel, ws, qdd)
+                    .unwrap_or([f64::NAN; 2])
+            }
+            None => controller.torques(t, q, qd),
+        };
+        let o = d.observe(q);
+        let energy = d.energy(q, qd, ws);
+        self.out.max_kinetic = self.out.max_kinetic.max(energy.kinetic);
+        let (r_angle, r_rate) = controller
+            .reference_at(t)
+            .map_or(([f64::NAN; 2], [f64::NAN; 2]), |r| (r.angle, r.rate));
+        let drives = controller.drives(t, q, qd);
+        let per_joint =
+            |f: fn(&ActuatorState) -> f64| drives.map_or([f64::NAN; 2], |a| [f(&a[0]), f(&a[1])]);
+        let saturated = drives.map_or([false; 2], |a| [a[0].saturated, a[1].saturated]);
+        if self.out.samples.capacity() == 0 {
+            self.out.samples.reserve(self.capacity);
+            self.out.states.reserve(self.capacity);
+        }
+        self.out.samples.push(Sample {
+            t,
+            theta: [q[0], q[1]],
+            dtheta: [qd[0], qd[1]],
+            w_tip: o.tip_deflection,
+            eta_tip: o.tip_twist,
+            ee: o.end_effector.into(),
+            ee_dev: o.deviation(),
+            tau,
+            energy: energy.total(),
+            u_tip: [0, 1].map(|l| d.geometry.tip_foreshortening(l, q)),
+            theta_ref: r_angle,
+            dtheta_ref: r_rate,
+            voltage: per_joint(|a| a.voltage),
+            motor_torque: per_joint(|a| a.motor_torque),
+            saturated,
+        });
+        self.out.states.push(x.to_vec());
+        ControlFlow::Continue(())
+    }
+}
+
+impl<C: Controller + ?Sized> ProbeSink for Recorder<'_, C> {
+    fn sample(&mut self, t: f64, x: &[f64]) -> ControlFlow<()> {
+        Recorder::sample(self, t, x)
+    }
+    fn finished(&mut self, result: &ProbeResult) {
+        match &result.run_stats {
+            Some(stats) => {
+                let out = std::mem::take(&mut self.out);
+                self.kept = Some((result.method, stats.clone(), out));
+            }
+            None => self.clear(),
+        }
+    }
 }
 
 /// Drift of the sampled total energy, relative to the larger of |E(0)| and the largest
