@@ -168,6 +168,11 @@ pub struct ProbeWindow<'p> {
     pub pace: &'p [(f64, f64)],
     /// See `pace`.
     pub pace_allowance: f64,
+    /// With step marks: when the work the window's rate predicts for the whole span is at
+    /// most `run_on_short` times the work spent so far (a short run, where probing others
+    /// costs more than it can save), the run goes on to the end, rated on the window.
+    /// 0: never.
+    pub run_on_short: f64,
     /// The leader's work taken at any time is at least this (RHS evaluations): a leader
     /// that starts cheap and slows later does not drop a candidate on its start-up.
     pub pace_floor: f64,
@@ -187,6 +192,7 @@ impl ProbeWindow<'static> {
             pace: &[],
             pace_allowance: f64::INFINITY,
             pace_floor: 0.0,
+            run_on_short: 0.0,
         }
     }
 }
@@ -287,9 +293,13 @@ pub fn probe_one_into<S: OdeSystem + ?Sized>(
         if let (true, Some((t1, w1))) = (done, first) {
             let predicted = len * (w - w1) / (t - t1);
             match end {
-                Mark::Steps(n) if t > t1 && 2.0 * w <= window.grow_share * predicted => {
+                Mark::Steps(n) if t > t1 && 2.0 * (w - w1) <= window.grow_share * predicted => {
                     first = Some((t, w));
                     end = Mark::Steps(2 * n);
+                }
+                Mark::Steps(_) if t > t1 && predicted <= window.run_on_short * w => {
+                    rated = Some((t1, w1, t, w));
+                    return ControlFlow::Continue(());
                 }
                 _ if t > t1 && w - w1 <= window.run_on * window.window_budget => {
                     rated = Some((t1, w1, t, w));

@@ -31,16 +31,44 @@ use crate::model::arm::ArmModel;
 /// about `h_acc = rtol^(1/4)` s, and an implicit step costs about five explicit ones,
 /// so the explicit method wins while `omega_max < 15 / h_acc`.
 pub fn auto_method(model: &ArmModel, q0: &[f64], rtol: f64) -> Method {
+    if stiffness_index(model, q0, rtol) < 15.0 {
+        Method::Tsit45
+    } else {
+        Method::Esdirk34
+    }
+}
+
+/// `omega_max h_acc`: the fastest locked-joint mode (rad/s) at `q0` times the step
+/// `h_acc = rtol^(1/4)` (s) of a fourth-order method that meets `rtol` on the joint motion;
+/// infinite if the linearization fails.
+pub fn stiffness_index(model: &ArmModel, q0: &[f64], rtol: f64) -> f64 {
     let omega_max = model
         .dynamics
         .linearize_locked(q0)
         .map(|l| l.omega.iter().fold(0.0_f64, |a, w| a.max(w.abs())))
         .unwrap_or(f64::INFINITY);
-    let h_acc = rtol.powf(0.25);
-    if omega_max < 15.0 / h_acc {
-        Method::Tsit45
+    omega_max * rtol.powf(0.25)
+}
+
+/// Above this [`stiffness_index`], `esdirk34` is probed first (it sets the window), `bdf` second.
+/// The benchmark set has 19 to 186 where `bdf` wins and 445 to 1 407 where `esdirk34` does
+/// (`examples/probe_cases.rs` prints it); the geometric middle of the gap, rounded.
+pub const AUTO_STIFF_FIRST: f64 = 300.0;
+
+/// When the first candidate's window rate predicts a whole run of at most this many times
+/// its probe work so far, the run is short: probing the others costs two to three times the
+/// first probe (the benchmark set), more than they can save, so the first candidate runs
+/// on to the end and is used.
+pub const AUTO_SHORT_RUN: f64 = 30.0;
+
+/// The order `auto` probes [`AUTO_CANDIDATES`] in for a run from `q0` at `rtol`: as listed,
+/// or `esdirk34` first above [`AUTO_STIFF_FIRST`].
+pub fn auto_candidates(model: &ArmModel, q0: &[f64], rtol: f64) -> [Method; 3] {
+    let [bdf, esdirk, rk] = AUTO_CANDIDATES;
+    if stiffness_index(model, q0, rtol) > AUTO_STIFF_FIRST {
+        [esdirk, bdf, rk]
     } else {
-        Method::Esdirk34
+        [bdf, esdirk, rk]
     }
 }
 
@@ -139,7 +167,12 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
     let costs = auto_probe_costs(model.dof());
     let span_start = t_out.first().copied().unwrap_or(0.0);
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());
-    for &m in &AUTO_CANDIDATES {
+    for m in auto_candidates(model, &init.q, solver.rtol) {
+        // a probe that completed the run is the run: any other costs more than nothing
+        if results.iter().any(|r| r.run_stats.is_some()) {
+            results.push(ProbeResult::skipped(m));
+            continue;
+        }
         // the best so far sets the window and the budgets
         let best = results.iter().filter(|r| r.rate.is_some()).max_by(|a, b| {
             a.rate
@@ -151,6 +184,12 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
                 // a run that completed inside its window sets a hard bound; a window leaves
                 // room for start-up
                 let whole = t1 <= span_start;
+                // against a whole run, the leader's own pace; a window allows for start-up
+                let (pace_allowance, pace_floor) = if whole {
+                    (1.0, 0.0)
+                } else {
+                    (AUTO_STARTUP_ALLOWANCE, AUTO_PACE_FLOOR * b.window_end_work)
+                };
                 ProbeWindow {
                     start: Mark::Time(t1),
                     end: Mark::Time(t2),
@@ -163,12 +202,14 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
                     grow_share: 0.0,
                     run_on: AUTO_RUN_ON,
                     pace: &b.profile,
-                    pace_allowance: AUTO_STARTUP_ALLOWANCE,
-                    pace_floor: AUTO_PACE_FLOOR * b.window_end_work,
+                    pace_allowance,
+                    pace_floor,
+                    run_on_short: 0.0,
                 }
             }
             None => ProbeWindow {
                 grow_share: AUTO_PROBE_SHARE,
+                run_on_short: AUTO_SHORT_RUN,
                 ..ProbeWindow::steps(AUTO_PROBE_STEPS)
             },
         };
@@ -215,7 +256,9 @@ pub fn auto_method_probe_into<C: Controller + ?Sized>(
 ) -> (Method, f64, Vec<ProbeResult>) {
     let start = std::time::Instant::now();
     let results = auto_probe_into(model, controller, init, t_out, solver, sink);
-    let method = if results.iter().all(|r| r.rate.is_none()) {
+    let method = if let Some(done) = results.iter().find(|r| r.run_stats.is_some()) {
+        done.method
+    } else if results.iter().all(|r| r.rate.is_none()) {
         auto_method(model, &init.q, solver.rtol)
     } else {
         fastest(&results, Method::Esdirk34)
