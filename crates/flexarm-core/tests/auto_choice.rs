@@ -1,6 +1,9 @@
 //! `auto` on a quick subset of the benchmark set (`flexarm_core::benchmark::cases`, shortened
-//! to 1.2 s, the stiff case to 0.6 s): the method the probe picks must meet the tolerance and cost, over the whole run,
-//! at most 1.3 times the counted work of the cheapest candidate that meets it. A run meets
+//! to 1.2 s, the stiff case to 0.6 s): the method the probe picks must meet the tolerance,
+//! and the whole `auto` run (the probe's work, plus the chosen method's own run unless its
+//! probe completed the run) must cost at most 1.3 times the counted work of the cheapest
+//! candidate that meets it; `auto`'s output must be the chosen method's own run, bit for bit,
+//! whether its probe was the run or it ran again. A run meets
 //! the tolerance when it completes with its joint angles within `100 rtol` rad of a tight
 //! reference (`rk`, rtol 1e-10). Work is counted with the probe's own weights
 //! (`sim::auto_probe_costs`: RHS + Jacobians + LU factorizations + per-step work, in RHS
@@ -10,7 +13,8 @@
 use flexarm_core::benchmark::cases::cases;
 use flexarm_core::integrate::{Method, SolverOptions};
 use flexarm_core::sim::{
-    auto_probe_costs, simulate, MethodChoice, SimOptions, SimResult, AUTO_CANDIDATES,
+    auto_method_probe_into, auto_probe_costs, simulate, MethodChoice, SimOptions, SimResult,
+    AUTO_CANDIDATES,
 };
 
 fn joint_error(r: &SimResult, reference: &SimResult) -> f64 {
@@ -60,20 +64,46 @@ fn auto_is_within_1_3_of_the_cheapest_accurate_candidate_on_the_quick_set() {
             let e = joint_error(&r, &reference);
             (r.method, costs.work(r.method, &r.stats), e)
         };
-        let (chosen, _, e_chosen) = rate(MethodChoice::Auto);
+        let auto = sim(MethodChoice::Auto, &base.solver);
+        let chosen = auto.method;
+        let e_chosen = joint_error(&auto, &reference);
+        let (pick, _, probes) = auto_method_probe_into(
+            &c.model,
+            c.controller.as_ref(),
+            &c.init,
+            &base.output_times(),
+            &base.solver,
+            &mut (),
+        );
+        assert_eq!(pick, chosen, "{}: the probe alone picks the same", c.name);
+        let probe_work: f64 = probes.iter().map(|r| r.work).sum();
+        let probe_was_run = probes
+            .iter()
+            .any(|r| r.method == chosen && r.run_stats.is_some());
         let all: Vec<_> = AUTO_CANDIDATES
             .iter()
             .map(|&m| rate(MethodChoice::Fixed(m)))
             .collect();
+        let own = sim(MethodChoice::Fixed(chosen), &base.solver);
+        assert!(
+            // (samples compared as printed: the unused columns are NaN)
+            auto.states == own.states
+                && format!("{:?}", auto.samples) == format!("{:?}", own.samples),
+            "{}: auto's output is not {chosen}'s own run",
+            c.name
+        );
         let best = all
             .iter()
             .filter(|&&(_, _, e)| e <= bound)
             .map(|&(_, w, _)| w)
             .fold(f64::INFINITY, f64::min);
         let mine = all.iter().find(|(m, ..)| *m == chosen).unwrap().1;
+        let whole = probe_work + if probe_was_run { 0.0 } else { mine };
         println!(
-            "{}: auto -> {chosen}, work {mine:.0} vs cheapest accurate {best:.0}; {all:?}",
-            c.name
+            "{}: auto -> {chosen}, whole auto run {whole:.0} (probe {probe_work:.0}{}) vs cheapest accurate {best:.0}: {:.2} x; {all:?}",
+            c.name,
+            if probe_was_run { ", was the run" } else { ", then the run" },
+            whole / best
         );
         assert!(
             e_chosen <= bound,
@@ -81,8 +111,8 @@ fn auto_is_within_1_3_of_the_cheapest_accurate_candidate_on_the_quick_set() {
             c.name
         );
         assert!(
-            mine <= 1.3 * best,
-            "{}: {chosen} costs {mine:.0}, cheapest accurate {best:.0}",
+            whole <= 1.3 * best,
+            "{}: the whole auto run ({chosen}) costs {whole:.0}, cheapest accurate {best:.0}",
             c.name
         );
     }

@@ -512,4 +512,63 @@ mod tests {
         assert_eq!(short.reach, Some(1e-3));
         assert_eq!(short.rate, Some(1e-3 / short.work));
     }
+
+    #[test]
+    fn a_run_on_probe_is_the_whole_run_rated_on_its_window_and_a_pace_drops_early() {
+        let o = SolverOptions::default();
+        let x0 = [1.0, 0.0];
+        let t_out: Vec<f64> = (0..=50).map(f64::from).collect();
+        let rated = probe_one(
+            &TwoRates,
+            Method::Bdf,
+            &x0,
+            [0.0, 50.0],
+            &o,
+            &ProbeWindow::steps(40),
+            &costs(),
+        );
+        let mut seen = Vec::new();
+        let mut sink = |t: f64, x: &[f64]| {
+            seen.push((t, x.to_vec()));
+            ControlFlow::Continue(())
+        };
+        let w = ProbeWindow {
+            run_on_short: f64::INFINITY,
+            ..ProbeWindow::steps(40)
+        };
+        let r = probe_one_into(
+            &TwoRates,
+            Method::Bdf,
+            &x0,
+            &t_out,
+            &o,
+            &w,
+            &costs(),
+            &mut sink,
+        );
+        let whole = integrate(&TwoRates, Method::Bdf, &x0, &t_out, &o).unwrap();
+        let stats = r.run_stats.clone().expect("completed");
+        assert_eq!(
+            (stats.steps, stats.rhs_evals),
+            (whole.stats.steps, whole.stats.rhs_evals)
+        );
+        assert_eq!(seen.len(), t_out.len());
+        for ((t, x), (tw, xw)) in seen.iter().zip(whole.times.iter().zip(&whole.states)) {
+            assert_eq!((t, x), (tw, xw), "the probe's samples are the run's");
+        }
+        // rated on the same window as a probe that stopped there
+        assert_eq!((r.rate, r.window), (rated.rate, rated.window));
+        assert_eq!(r.window_end_work, rated.work);
+        assert_eq!(r.work, costs().work(Method::Bdf, &whole.stats));
+        // a leader ten times as fast drops it within the first steps
+        let pace: Vec<(f64, f64)> = rated.profile.iter().map(|&(t, w)| (10.0 * t, w)).collect();
+        let w = ProbeWindow {
+            pace: &pace,
+            pace_allowance: 1.0,
+            ..ProbeWindow::steps(40)
+        };
+        let dropped = probe_one(&TwoRates, Method::Bdf, &x0, [0.0, 50.0], &o, &w, &costs());
+        assert!(dropped.over_budget && dropped.rate.is_none(), "{dropped:?}");
+        assert!(dropped.profile.len() < 40, "{}", dropped.profile.len());
+    }
 }

@@ -2,18 +2,23 @@
 //! the run itself ([`auto_method_probe`]), with the spectral rule [`auto_method`] as fallback.
 //!
 //! The probe is a race over one common stretch of simulated time, in counted work (so the
-//! choice is deterministic). The first candidate of [`AUTO_CANDIDATES`] (`bdf`, cheap per
-//! step and the usual winner) runs from t0 to [`AUTO_PROBE_STEPS`] accepted steps
-//! (the checkpoint, past the start-up of its step-size and order control) and stops at twice
-//! as many; the time between is the window, and its rate the simulated time per unit of
-//! work over it. Every later candidate runs from t0 through the same window of time and is
-//! dropped as soon as it is behind: when its work inside the window passes the best
-//! candidate's work over it, or its whole work passes the best candidate's whole probe work
-//! (a slow start-up costs as much as a slow window). A candidate that completes the run
-//! inside its probe is rated by its total work and sets the window (the whole span) and the
-//! budget for the rest. The candidate with the highest rate is used; the run itself starts
-//! again from t0 (its probe is not continued: the probe runs see no output times and no
-//! observer), so `auto` costs the probe's work plus the chosen method's own run.
+//! choice is deterministic). Every probe run is a whole run (the run's output times and
+//! observer, [`ProbeSink`]), so a probe run that completes is the run itself, and once one
+//! has completed no other candidate is probed (a run that is done costs nothing more; any
+//! other would). The first candidate ([`auto_candidates`]: `bdf`, cheap per step and the
+//! usual winner, or `esdirk34` above the stiffness index [`AUTO_STIFF_FIRST`]) runs from t0
+//! to [`AUTO_PROBE_STEPS`] accepted steps (the checkpoint, past the start-up of its
+//! step-size and order control) and stops at twice as many; the time between is the window,
+//! and its rate the simulated time per unit of work over it. A long run grows the window
+//! ([`AUTO_PROBE_SHARE`]); on a short one ([`AUTO_SHORT_RUN`]) the first candidate runs on
+//! to the end and is used. Every later candidate runs from t0 through the same window of time
+//! and is dropped as soon as it is behind: when its work inside the window passes the best
+//! candidate's work over it, or its work at a time passes [`AUTO_STARTUP_ALLOWANCE`] times
+//! the best candidate's work at that time (at least [`AUTO_PACE_FLOOR`] of its work to the
+//! window's end) or its whole work. One with a clear lead over the window ([`AUTO_RUN_ON`])
+//! runs on to the end. The candidate with the highest rate is used; unless its probe
+//! completed, the run starts again from t0 (the probe is not continued), so `auto` costs the
+//! probe's work plus, then, the chosen method's own run.
 
 use std::ops::ControlFlow;
 
