@@ -84,8 +84,9 @@ pub const AUTO_PROBE_STEPS: usize = 150;
 /// spent at most half of this share of the whole run's work its rate predicts.
 pub const AUTO_PROBE_SHARE: f64 = 0.01;
 
-/// A later candidate may spend this many times the best candidate's whole probe work before
-/// it is dropped (when the best did not complete the run; its start-up is not rated but costs).
+/// A later candidate may spend this many times the best candidate's work to its window's
+/// end, and this many times the best's work at the same time ([`AUTO_PACE_FLOOR`]), before
+/// it is dropped (its start-up is not rated but costs).
 pub const AUTO_STARTUP_ALLOWANCE: f64 = 3.0;
 
 /// The methods `auto` probes, in the order they are probed (the first sets the window).
@@ -142,10 +143,11 @@ impl ProbeSink for () {
     fn finished(&mut self, _: &ProbeResult) {}
 }
 
-/// Probes every method of [`AUTO_CANDIDATES`] on the run from `init` over `[0, end_time]`
-/// (s) with the run's solver options (same system, tolerances and span), as the module documentation describes; the results in the candidates' order
-/// (a candidate dropped before its window ends has no rate). The controller is reset
-/// before each probe run and after the last.
+/// Probes the methods of [`AUTO_CANDIDATES`] on the run from `init` over `[0, end_time]`
+/// (s) with the run's solver options (same system, tolerances and span), as the module
+/// documentation describes; the results in the order probed ([`auto_candidates`]; a
+/// candidate dropped before its window ends, or not run, has no rate). The controller is
+/// reset before each probe run and after the last.
 pub fn auto_probe<C: Controller + ?Sized>(
     model: &ArmModel,
     controller: &C,
@@ -170,7 +172,6 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
         .with_link1_torsion(model.link1_torsion.as_ref());
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
-    let span_start = t_out.first().copied().unwrap_or(0.0);
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());
     for m in auto_candidates(model, &init.q, solver.rtol) {
         // a probe that completed the run is the run: any other costs more than nothing
@@ -185,33 +186,19 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         let window = match best.and_then(|b| b.window.map(|w| (b, w))) {
-            Some((b, ([t1, t2], window_work))) => {
-                // a run that completed inside its window sets a hard bound; a window leaves
-                // room for start-up
-                let whole = t1 <= span_start;
-                // against a whole run, the leader's own pace; a window allows for start-up
-                let (pace_allowance, pace_floor) = if whole {
-                    (1.0, 0.0)
-                } else {
-                    (AUTO_STARTUP_ALLOWANCE, AUTO_PACE_FLOOR * b.window_end_work)
-                };
-                ProbeWindow {
-                    start: Mark::Time(t1),
-                    end: Mark::Time(t2),
-                    budget: if whole {
-                        b.work
-                    } else {
-                        AUTO_STARTUP_ALLOWANCE * b.window_end_work
-                    },
-                    window_budget: window_work,
-                    grow_share: 0.0,
-                    run_on: AUTO_RUN_ON,
-                    pace: &b.profile,
-                    pace_allowance,
-                    pace_floor,
-                    run_on_short: 0.0,
-                }
-            }
+            // (a best candidate that completed the run ended the probing above)
+            Some((b, ([t1, t2], window_work))) => ProbeWindow {
+                start: Mark::Time(t1),
+                end: Mark::Time(t2),
+                budget: AUTO_STARTUP_ALLOWANCE * b.window_end_work,
+                window_budget: window_work,
+                grow_share: 0.0,
+                run_on: AUTO_RUN_ON,
+                pace: &b.profile,
+                pace_allowance: AUTO_STARTUP_ALLOWANCE,
+                pace_floor: AUTO_PACE_FLOOR * b.window_end_work,
+                run_on_short: 0.0,
+            },
             None => ProbeWindow {
                 grow_share: AUTO_PROBE_SHARE,
                 run_on_short: AUTO_SHORT_RUN,
@@ -237,8 +224,8 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
     results
 }
 
-/// The `auto` choice for one run: the candidate of [`auto_probe`] with the highest rate;
-/// deterministic. Falls back on [`auto_method`] if every probe fails. Returns the method,
+/// The `auto` choice for one run: the candidate of [`auto_probe`] whose probe completed the
+/// run, else the one with the highest rate; deterministic. Falls back on [`auto_method`] if every probe fails. Returns the method,
 /// the probe's wall time (s) and its results.
 pub fn auto_method_probe<C: Controller + ?Sized>(
     model: &ArmModel,
