@@ -6,6 +6,7 @@ mod cvode;
 mod failure;
 mod high_order;
 mod measure;
+mod probe;
 mod problems;
 mod snapshot;
 mod stiff;
