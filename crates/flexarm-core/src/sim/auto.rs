@@ -36,7 +36,7 @@ use crate::model::arm::ArmModel;
 /// about `h_acc = rtol^(1/4)` s, and an implicit step costs about five explicit ones,
 /// so the explicit method wins while `omega_max < 15 / h_acc`.
 pub fn auto_method(model: &ArmModel, q0: &[f64], rtol: f64) -> Method {
-    if stiffness_index(model, q0, rtol) < 15.0 {
+    if stiffness_index(model, q0, rtol) < AUTO_EXPLICIT_FIRST {
         Method::Tsit45
     } else {
         Method::Esdirk34
@@ -55,6 +55,10 @@ pub fn stiffness_index(model: &ArmModel, q0: &[f64], rtol: f64) -> f64 {
     omega_max * rtol.powf(0.25)
 }
 
+/// Below this [`stiffness_index`] no mode limits an explicit step (see [`auto_method`]):
+/// `rk` is probed first (a rigid arm: index 0). The benchmark set has none (18.6 and up).
+pub const AUTO_EXPLICIT_FIRST: f64 = 15.0;
+
 /// Above this [`stiffness_index`], `esdirk34` is probed first (it sets the window), `bdf` second.
 /// The benchmark set has 19 to 186 where `bdf` wins and 445 to 1 407 where `esdirk34` does
 /// (`examples/probe_cases.rs` prints it); the geometric middle of the gap, rounded.
@@ -67,11 +71,14 @@ pub const AUTO_STIFF_FIRST: f64 = 300.0;
 pub const AUTO_SHORT_RUN: f64 = 30.0;
 
 /// The order `auto` probes [`AUTO_CANDIDATES`] in for a run from `q0` at `rtol`: as listed,
-/// or `esdirk34` first above [`AUTO_STIFF_FIRST`].
+/// `esdirk34` first above [`AUTO_STIFF_FIRST`], `rk` first below [`AUTO_EXPLICIT_FIRST`].
 pub fn auto_candidates(model: &ArmModel, q0: &[f64], rtol: f64) -> [Method; 3] {
     let [bdf, esdirk, rk] = AUTO_CANDIDATES;
-    if stiffness_index(model, q0, rtol) > AUTO_STIFF_FIRST {
+    let index = stiffness_index(model, q0, rtol);
+    if index > AUTO_STIFF_FIRST {
         [esdirk, bdf, rk]
+    } else if index < AUTO_EXPLICIT_FIRST {
+        [rk, bdf, esdirk]
     } else {
         [bdf, esdirk, rk]
     }
