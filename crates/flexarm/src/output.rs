@@ -152,13 +152,7 @@ impl OutputFolder {
 
     /// Writes one file into the temporary folder (exit code 1 on failure).
     pub fn write(&self, file: &str, bytes: &[u8]) -> Result<(), CliError> {
-        let path = self.staging().join(file);
-        let io =
-            |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
-        let mut f = fs::File::create(&path).map_err(io)?;
-        f.write_all(bytes).map_err(io)?;
-        f.sync_all().map_err(io)?;
-        Ok(())
+        write_synced(self.staging(), file, bytes)
     }
 
     /// Moves the complete temporary folder to the target, replacing an existing target
@@ -188,4 +182,16 @@ impl Drop for OutputFolder {
             signals::unregister(&self.tmp);
         }
     }
+}
+
+/// Writes `bytes` to `dir/file` and waits until they are on disk (exit code 1 on
+/// failure): what [`OutputFolder::write`] does, for threads that only hold the staging
+/// folder's path (the folder itself stays with the thread that commits it).
+pub fn write_synced(dir: &Path, file: &str, bytes: &[u8]) -> Result<(), CliError> {
+    let path = dir.join(file);
+    let io = |e: std::io::Error| CliError::failure(format!("cannot write {}: {e}", path.display()));
+    let mut f = fs::File::create(&path).map_err(io)?;
+    f.write_all(bytes).map_err(io)?;
+    f.sync_all().map_err(io)?;
+    Ok(())
 }

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use flexarm_core::sim::Sample;
+use rayon::prelude::*;
 
 use crate::error::CliError;
 use crate::plot::{line_charts, Chart, Series};
@@ -104,7 +105,8 @@ pub fn run_charts(samples: &[Sample], links: usize) -> [Vec<Chart>; 4] {
 }
 
 /// Draws the four plots of a run of an arm with `links` links (1 or 2) into `dir/plots/` as
-/// PNG and, with `svg`, also as SVG. Each file has its charts side by side.
+/// PNG and, with `svg`, also as SVG. Each file has its charts side by side. The files are
+/// drawn in parallel (rayon); when several fail, the first in [`PLOTS`] order is reported.
 pub fn write_plots(
     dir: &Path,
     samples: &[Sample],
@@ -114,19 +116,24 @@ pub fn write_plots(
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots)
         .map_err(|e| CliError::failure(format!("{}: {e}", plots.display())))?;
+    let mut jobs = Vec::new();
     for (name, charts) in PLOTS.iter().zip(run_charts(samples, links)) {
-        let columns = charts.len();
-        let size = (1600, 700);
-        let mut names = vec![name.to_string()];
         if svg {
-            names.push(name.replace(".png", ".svg"));
-        }
-        for file in names {
-            line_charts(dir.join(&file), size, "", &charts, columns)
-                .map_err(|e| CliError::failure(format!("{file}: {e}")))?;
+            jobs.push((name.to_string(), charts.clone()));
+            jobs.push((name.replace(".png", ".svg"), charts));
+        } else {
+            jobs.push((name.to_string(), charts));
         }
     }
-    Ok(())
+    let size = (1600, 700);
+    jobs.into_par_iter()
+        .map(|(file, charts)| {
+            line_charts(dir.join(&file), size, "", &charts, charts.len())
+                .map_err(|e| CliError::failure(format!("{file}: {e}")))
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect()
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use flexarm_core::sim::{simulate, InitialFlex, MethodChoice, Sample, SimResult};
 
 use crate::error::CliError;
 use crate::metrics_report::metrics;
-use crate::output::OutputFolder;
+use crate::output::{write_synced, OutputFolder};
 use crate::plots_out::{write_plots, PLOTS};
 use crate::progress::Progress;
 use crate::run_summary::*;
@@ -56,22 +56,41 @@ impl<'a> RunParts<'a> {
 }
 
 /// Writes every file of the run folder of `p` into the staging folder of `folder`.
+///
+/// The data files, the plots and the animation are independent, so they are written
+/// side by side (rayon): the animation, the longest, starts at once instead of after
+/// the plots. Every file is complete before this returns; the folder is committed only
+/// afterwards by the caller. When several fail, the error reported is the first in the
+/// order of the files (data, plots, animation and viewer).
 fn fill_folder(folder: &OutputFolder, p: &RunParts) -> Result<(), CliError> {
     let (outputs, samples) = (&p.loaded.scenario.outputs, &p.result.samples);
-    let json = serde_json::to_string_pretty(p.summary)
-        .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
-    let columns = columns_of(p.model);
-    folder.write(TIMESERIES, timeseries_csv_of(samples, &columns).as_bytes())?;
-    folder.write(SCENARIO, p.text.as_bytes())?;
-    if outputs.format == "parquet" {
-        let bytes = crate::parquet_out::timeseries_parquet(samples, &columns)?;
-        folder.write(PARQUET, &bytes)?;
-    }
-    folder.write(SUMMARY, (json + "\n").as_bytes())?;
-    if outputs.plots {
-        write_plots(folder.staging(), samples, outputs.svg, p.model.spec.links)?;
-    }
-    crate::visuals::write_run_visuals(folder.staging(), outputs, p.model, p.result)
+    let dir = folder.staging();
+    let data = || -> Result<(), CliError> {
+        let json = serde_json::to_string_pretty(p.summary)
+            .map_err(|e| CliError::failure(format!("summary.json: {e}")))?;
+        let columns = columns_of(p.model);
+        write_synced(
+            dir,
+            TIMESERIES,
+            timeseries_csv_of(samples, &columns).as_bytes(),
+        )?;
+        write_synced(dir, SCENARIO, p.text.as_bytes())?;
+        if outputs.format == "parquet" {
+            let bytes = crate::parquet_out::timeseries_parquet(samples, &columns)?;
+            write_synced(dir, PARQUET, &bytes)?;
+        }
+        write_synced(dir, SUMMARY, (json + "\n").as_bytes())
+    };
+    let plots = || {
+        if outputs.plots {
+            write_plots(dir, samples, outputs.svg, p.model.spec.links)
+        } else {
+            Ok(())
+        }
+    };
+    let visuals = || crate::visuals::write_run_visuals(dir, outputs, p.model, p.result);
+    let ((data, plots), visuals) = rayon::join(|| rayon::join(data, plots), visuals);
+    data.and(plots).and(visuals)
 }
 
 /// Writes the run folder of an in-memory run at `out` (replaced only when complete),

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 
 use super::camera::Camera;
-use super::render::{draw_err, draw_frame};
+use super::render::{draw_err, draw_frame, Overlay};
 use super::scene::Scene;
 
 /// Image size of the animation (pixels).
@@ -46,10 +46,19 @@ pub fn palette() -> Vec<u8> {
 /// Palette index nearest to an RGB colour (cube for colours, grey ramp for greys).
 pub fn index_of(r: u8, g: u8, b: u8) -> u8 {
     if r == g && g == b {
-        return 216 + ((r as usize * (GREYS - 1) + 127) / 255) as u8;
+        return grey_index(r);
     }
-    let q = |c: u8| (c as u16 + 25) / 51;
-    (36 * q(r) + 6 * q(g) + q(b)) as u8
+    36 * level(r) + 6 * level(g) + level(b)
+}
+
+/// Nearest of the cube's six levels (0 to 5) to a channel value.
+fn level(c: u8) -> u8 {
+    ((c as u16 + 25) / 51) as u8
+}
+
+/// Palette index of the grey nearest to (v, v, v).
+fn grey_index(v: u8) -> u8 {
+    216 + ((v as usize * (GREYS - 1) + 127) / 255) as u8
 }
 
 /// Playback speed-up for a run of `duration` simulated seconds.
@@ -66,24 +75,64 @@ pub fn scene_fps(duration: f64) -> f64 {
     GIF_FPS / speed_for(duration)
 }
 
+/// [`index_of`] as tables: per-channel cube offsets and the grey ramp, so mapping a
+/// frame costs a few lookups per pixel instead of divisions.
+struct Quantizer {
+    red: [u8; 256],
+    green: [u8; 256],
+    blue: [u8; 256],
+    grey: [u8; 256],
+}
+
+impl Quantizer {
+    fn new() -> Self {
+        let mut q = Self {
+            red: [0; 256],
+            green: [0; 256],
+            blue: [0; 256],
+            grey: [0; 256],
+        };
+        for c in 0..=255u8 {
+            let i = c as usize;
+            q.red[i] = 36 * level(c);
+            q.green[i] = 6 * level(c);
+            q.blue[i] = level(c);
+            q.grey[i] = grey_index(c);
+        }
+        q
+    }
+
+    /// The palette index of every RGB pixel of `rgb`.
+    fn map(&self, rgb: &[u8]) -> Vec<u8> {
+        rgb.chunks_exact(3)
+            .map(|c| {
+                let (r, g, b) = (c[0], c[1], c[2]);
+                if r == g && g == b {
+                    self.grey[r as usize]
+                } else {
+                    self.red[r as usize] + self.green[g as usize] + self.blue[b as usize]
+                }
+            })
+            .collect()
+    }
+}
+
 fn render_indexed(
     scene: &Scene,
     cam: &Camera,
     k: usize,
-    label: &str,
+    overlay: &Overlay,
     speed: f64,
+    quantizer: &Quantizer,
 ) -> Result<Vec<u8>, String> {
     let (w, h) = SIZE;
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     {
         let area = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        draw_frame(&area, scene, cam, &scene.frames[k], label, speed)?;
+        draw_frame(&area, scene, cam, &scene.frames[k], overlay, speed)?;
         area.present().map_err(draw_err)?;
     }
-    Ok(rgb
-        .chunks_exact(3)
-        .map(|c| index_of(c[0], c[1], c[2]))
-        .collect())
+    Ok(quantizer.map(&rgb))
 }
 
 /// Bounding rectangle `(left, top, width, height)` of the pixels where `a` and `b`
@@ -116,43 +165,61 @@ fn changed(a: &[u8], b: &[u8], w: usize) -> (usize, usize, usize, usize) {
     }
 }
 
+/// Frame `k` of the indexed `frames` as a GIF frame, LZW-compressed: the whole image
+/// for the first, the rectangle that changed since the previous one after that.
+fn encoded_frame(frames: &[Vec<u8>], k: usize, delay: u16) -> GifFrame<'static> {
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let buf = &frames[k];
+    let (left, top, fw, fh) = if k == 0 {
+        (0, 0, w, h)
+    } else {
+        changed(&frames[k - 1], buf, w)
+    };
+    let mut sub = Vec::with_capacity(fw * fh);
+    for y in top..top + fh {
+        sub.extend_from_slice(&buf[y * w + left..y * w + left + fw]);
+    }
+    let mut frame = GifFrame {
+        left: left as u16,
+        top: top as u16,
+        width: fw as u16,
+        height: fh as u16,
+        delay,
+        dispose: DisposalMethod::Keep,
+        buffer: Cow::Owned(sub),
+        ..GifFrame::default()
+    };
+    frame.make_lzw_pre_encoded();
+    frame
+}
+
 /// Encodes the animation of `scene` (one line `label` under it, played `speed` times
 /// faster than real time) as a looping GIF into `out`.
+///
+/// The frames are drawn, compared with their predecessors and compressed in parallel
+/// (rayon); only writing them out in order is sequential.
 pub fn write_gif(out: impl Write, scene: &Scene, label: &str, speed: f64) -> Result<(), String> {
     if scene.frames.is_empty() {
         return Err("animation: no sample to draw".into());
     }
     let cam = Camera::fit(scene, SIZE, 64.0);
+    let overlay = Overlay::new(scene, label, SIZE)?;
+    let quantizer = Quantizer::new();
     let frames: Vec<Vec<u8>> = (0..scene.frames.len())
         .into_par_iter()
-        .map(|k| render_indexed(scene, &cam, k, label, speed))
+        .map(|k| render_indexed(scene, &cam, k, &overlay, speed, &quantizer))
         .collect::<Result<_, _>>()?;
-    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
-    let gif_err = |e: gif::EncodingError| format!("animation: {e}");
-    let mut enc = Encoder::new(out, w as u16, h as u16, &palette()).map_err(gif_err)?;
-    enc.set_repeat(Repeat::Infinite).map_err(gif_err)?;
     let delay = (100.0 / GIF_FPS).round() as u16;
-    for (k, buf) in frames.iter().enumerate() {
-        let (left, top, fw, fh) = if k == 0 {
-            (0, 0, w, h)
-        } else {
-            changed(&frames[k - 1], buf, w)
-        };
-        let mut sub = Vec::with_capacity(fw * fh);
-        for y in top..top + fh {
-            sub.extend_from_slice(&buf[y * w + left..y * w + left + fw]);
-        }
-        let frame = GifFrame {
-            left: left as u16,
-            top: top as u16,
-            width: fw as u16,
-            height: fh as u16,
-            delay,
-            dispose: DisposalMethod::Keep,
-            buffer: Cow::Owned(sub),
-            ..GifFrame::default()
-        };
-        enc.write_frame(&frame).map_err(gif_err)?;
+    let encoded: Vec<GifFrame> = (0..frames.len())
+        .into_par_iter()
+        .map(|k| encoded_frame(&frames, k, delay))
+        .collect();
+    drop(frames);
+    let gif_err = |e: gif::EncodingError| format!("animation: {e}");
+    let mut enc = Encoder::new(out, SIZE.0 as u16, SIZE.1 as u16, &palette()).map_err(gif_err)?;
+    enc.set_repeat(Repeat::Infinite).map_err(gif_err)?;
+    for frame in &encoded {
+        enc.write_lzw_pre_encoded_frame(frame).map_err(gif_err)?;
     }
     Ok(())
 }
@@ -183,5 +250,23 @@ mod tests {
         b[19] = 1; // (x 4, y 3)
         assert_eq!(changed(&a, &b, 5), (2, 1, 3, 3));
         assert_eq!(changed(&a, &a, 5), (0, 0, 1, 1));
+    }
+
+    #[test]
+    fn the_tables_map_every_colour_as_index_of() {
+        let q = Quantizer::new();
+        let mut rgb = Vec::with_capacity(3 * 256 * 256);
+        for r in 0..=255u8 {
+            rgb.clear();
+            for g in 0..=255u8 {
+                for b in 0..=255u8 {
+                    rgb.extend([r, g, b]);
+                }
+            }
+            let mapped = q.map(&rgb);
+            for (c, i) in rgb.chunks_exact(3).zip(mapped) {
+                assert_eq!(i, index_of(c[0], c[1], c[2]), "colour {c:?}");
+            }
+        }
     }
 }

@@ -8,6 +8,7 @@ pub mod camera;
 pub mod gif_out;
 pub mod render;
 pub mod scene;
+pub mod text;
 
 use std::path::Path;
 

@@ -11,6 +11,7 @@ use plotters::style::FontStyle;
 
 use super::camera::Camera;
 use super::scene::{add, Frame, Scene, V3};
+use super::text::Stamp;
 use crate::plot::{ensure_font, FONT};
 
 const LINK: [RGBColor; 2] = [RGBColor(0, 102, 204), RGBColor(204, 51, 0)];
@@ -32,7 +33,8 @@ pub fn draw_err(e: impl std::fmt::Display) -> String {
     format!("animation frame: {e}")
 }
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+/// The drawing area of one frame.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 fn px(cam: &Camera, p: V3) -> (i32, i32) {
     let (x, y, _) = cam.project(p);
@@ -44,14 +46,15 @@ fn polyline(area: &Area, pts: Vec<(i32, i32)>, c: RGBColor, w: u32) -> Result<()
         .map_err(draw_err)
 }
 
-/// Draws frame `f` of `scene` on `area` (already sized) with camera `cam`; `label` is
-/// the run's one-line description, `speed` the playback speed-up (1 = real time).
+/// Draws frame `f` of `scene` on `area` (already sized) with camera `cam`; `overlay`
+/// holds the static lines of text (for the size of `area`), `speed` is the playback
+/// speed-up (1 = real time).
 pub fn draw_frame(
     area: &Area,
     scene: &Scene,
     cam: &Camera,
     f: &Frame,
-    label: &str,
+    overlay: &Overlay,
     speed: f64,
 ) -> Result<(), String> {
     ensure_font();
@@ -116,8 +119,8 @@ pub fn draw_frame(
         edge.push(edge[0]);
         polyline(area, edge, RGBColor(0, 51, 0), 1)?;
     }
-    // Text.
-    let font = (FONT, 14).into_font();
+    // Text: the two lines that change, the three that do not from `overlay`, in the
+    // order they were always drawn (blending makes the order matter where they touch).
     let bold = (FONT, 16).into_font().style(FontStyle::Bold);
     let text = |s: String, y: i32, f: &plotters::style::FontDesc| {
         area.draw(&Text::new(s, (10, y), f.color(&BLACK)))
@@ -128,17 +131,39 @@ pub fn draw_frame(
         clock += &format!("  (played {speed:.3}x faster)").replace(".000x", "x");
     }
     text(clock, 8, &bold)?;
-    text(format!("elastic deflections drawn x{x}"), 30, &font)?;
+    overlay.deflections.draw(area)?;
     text(
         format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev),
         48,
-        &font,
+        &(FONT, 14).into_font(),
     )?;
-    let (_, hgt) = area.dim_in_pixel();
-    text(label.to_string(), hgt as i32 - 42, &font)?;
-    text(
-        "grey: rigid arm; yellow stripe: twist".into(),
-        hgt as i32 - 22,
-        &font,
-    )
+    overlay.label.draw(area)?;
+    overlay.legend.draw(area)
+}
+
+/// The lines of text that are the same in every frame of an animation, rasterised once
+/// ([`Stamp`]): the exaggeration, the run's label and the legend.
+pub struct Overlay {
+    deflections: Stamp,
+    label: Stamp,
+    legend: Stamp,
+}
+
+impl Overlay {
+    /// The static lines of the frames of `scene` with the run's one-line `label`, on
+    /// images of `size` = (width, height) pixels.
+    pub fn new(scene: &Scene, label: &str, size: (u32, u32)) -> Result<Self, String> {
+        ensure_font();
+        let style = (FONT, 14).into_font().color(&BLACK);
+        let line = |s: &str, y: i32| Stamp::record(s, (10, y), &style, size);
+        let hgt = size.1 as i32;
+        Ok(Self {
+            deflections: line(
+                &format!("elastic deflections drawn x{}", scene.exaggeration),
+                30,
+            )?,
+            label: line(label, hgt - 42)?,
+            legend: line("grey: rigid arm; yellow stripe: twist", hgt - 22)?,
+        })
+    }
 }
