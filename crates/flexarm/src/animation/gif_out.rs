@@ -102,22 +102,48 @@ impl Quantizer {
         q
     }
 
-    /// The palette index of every RGB pixel of `rgb`.
+    fn one(&self, c: &[u8]) -> u8 {
+        let (r, g, b) = (c[0], c[1], c[2]);
+        if r == g && g == b {
+            self.grey[r as usize]
+        } else {
+            self.red[r as usize] + self.green[g as usize] + self.blue[b as usize]
+        }
+    }
+
+    /// The palette index of every RGB pixel of `rgb`. Most of a frame is white
+    /// background: the output starts white and only the groups of four pixels that
+    /// are not all white are mapped.
     fn map(&self, rgb: &[u8]) -> Vec<u8> {
-        rgb.chunks_exact(3)
-            .map(|c| {
-                let (r, g, b) = (c[0], c[1], c[2]);
-                if r == g && g == b {
-                    self.grey[r as usize]
-                } else {
-                    self.red[r as usize] + self.green[g as usize] + self.blue[b as usize]
+        let n = rgb.len() / 3;
+        let mut out = vec![self.grey[255]; n];
+        let whole = n / 4 * 4;
+        for (o, q) in out[..whole]
+            .chunks_exact_mut(4)
+            .zip(rgb[..3 * whole].chunks_exact(12))
+        {
+            let head = u64::from_ne_bytes(q[..8].try_into().unwrap_or([0; 8]));
+            let tail = u32::from_ne_bytes(q[8..].try_into().unwrap_or([0; 4]));
+            if head != u64::MAX || tail != u32::MAX {
+                for (o, c) in o.iter_mut().zip(q.chunks_exact(3)) {
+                    *o = self.one(c);
                 }
-            })
-            .collect()
+            }
+        }
+        for (o, c) in out[whole..]
+            .iter_mut()
+            .zip(rgb[3 * whole..].chunks_exact(3))
+        {
+            *o = self.one(c);
+        }
+        out
     }
 }
 
+/// Frame `k` drawn into `rgb` (an RGB buffer of [`SIZE`], reused between frames: the
+/// frame fills it first) and mapped onto the palette.
 fn render_indexed(
+    rgb: &mut [u8],
     scene: &Scene,
     cam: &Camera,
     k: usize,
@@ -125,14 +151,12 @@ fn render_indexed(
     speed: f64,
     quantizer: &Quantizer,
 ) -> Result<Vec<u8>, String> {
-    let (w, h) = SIZE;
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
     {
-        let area = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        let area = BitMapBackend::with_buffer(rgb, SIZE).into_drawing_area();
         draw_frame(&area, scene, cam, &scene.frames[k], overlay, speed)?;
         area.present().map_err(draw_err)?;
     }
-    Ok(quantizer.map(&rgb))
+    Ok(quantizer.map(rgb))
 }
 
 /// Bounding rectangle `(left, top, width, height)` of the pixels where `a` and `b`
@@ -207,7 +231,10 @@ pub fn write_gif(out: impl Write, scene: &Scene, label: &str, speed: f64) -> Res
     let quantizer = Quantizer::new();
     let frames: Vec<Vec<u8>> = (0..scene.frames.len())
         .into_par_iter()
-        .map(|k| render_indexed(scene, &cam, k, &overlay, speed, &quantizer))
+        .map_init(
+            || vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize],
+            |rgb, k| render_indexed(rgb, scene, &cam, k, &overlay, speed, &quantizer),
+        )
         .collect::<Result<_, _>>()?;
     let delay = (100.0 / GIF_FPS).round() as u16;
     let encoded: Vec<GifFrame> = (0..frames.len())
@@ -267,6 +294,17 @@ mod tests {
             for (c, i) in rgb.chunks_exact(3).zip(mapped) {
                 assert_eq!(i, index_of(c[0], c[1], c[2]), "colour {c:?}");
             }
+        }
+        // White runs (taken four pixels at a time) broken by single other pixels, and a
+        // length that is not a multiple of four pixels.
+        let mut rgb = vec![255u8; 3 * 1001];
+        for (k, p) in [3usize, 4, 7, 8, 400, 1000].into_iter().enumerate() {
+            rgb[3 * p + k % 3] = 17 * k as u8;
+        }
+        let mapped = q.map(&rgb);
+        assert_eq!(mapped.len(), 1001);
+        for (c, i) in rgb.chunks_exact(3).zip(mapped) {
+            assert_eq!(i, index_of(c[0], c[1], c[2]), "colour {c:?}");
         }
     }
 }

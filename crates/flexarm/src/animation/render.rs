@@ -7,11 +7,10 @@
 //! quantize without error except for anti-aliased text, which is grey on white.
 
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
 use super::camera::Camera;
 use super::scene::{add, Frame, Scene, V3};
-use super::text::Stamp;
+use super::text::{Glyphs, Stamp};
 use crate::plot::{ensure_font, FONT};
 
 const LINK: [RGBColor; 2] = [RGBColor(0, 102, 204), RGBColor(204, 51, 0)];
@@ -121,37 +120,36 @@ pub fn draw_frame(
     }
     // Text: the two lines that change, the three that do not from `overlay`, in the
     // order they were always drawn (blending makes the order matter where they touch).
-    let bold = (FONT, 16).into_font().style(FontStyle::Bold);
-    let text = |s: String, y: i32, f: &plotters::style::FontDesc| {
-        area.draw(&Text::new(s, (10, y), f.color(&BLACK)))
-            .map_err(draw_err)
-    };
     let mut clock = format!("t = {:.2} s", f.t);
     if speed > 1.0 {
         clock += &format!("  (played {speed:.3}x faster)").replace(".000x", "x");
     }
-    text(clock, 8, &bold)?;
+    overlay.clock.draw(area, &clock, (10, 8))?;
     overlay.deflections.draw(area)?;
-    text(
-        format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev),
-        48,
-        &(FONT, 14).into_font(),
-    )?;
+    let deviation = format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev);
+    overlay.regular.draw(area, &deviation, (10, 48))?;
     overlay.label.draw(area)?;
     overlay.legend.draw(area)
 }
 
-/// The lines of text that are the same in every frame of an animation, rasterised once
-/// ([`Stamp`]): the exaggeration, the run's label and the legend.
+/// The text of the frames of an animation: the lines that are the same in every frame
+/// rasterised once ([`Stamp`]: the exaggeration, the run's label and the legend) and
+/// the two fonts of the lines that change ([`Glyphs`]).
 pub struct Overlay {
     deflections: Stamp,
     label: Stamp,
     legend: Stamp,
+    /// The clock's font, 16 px. It was always asked for in bold, but plotters keeps
+    /// the regular face's data when a style is set on a font (`FontDesc::style`), so
+    /// the frames show it regular; so does this, to keep every frame as it was.
+    clock: Glyphs,
+    /// The other lines' font (14 px).
+    regular: Glyphs,
 }
 
 impl Overlay {
-    /// The static lines of the frames of `scene` with the run's one-line `label`, on
-    /// images of `size` = (width, height) pixels.
+    /// The text of the frames of `scene` with the run's one-line `label`, on images of
+    /// `size` = (width, height) pixels.
     pub fn new(scene: &Scene, label: &str, size: (u32, u32)) -> Result<Self, String> {
         ensure_font();
         let style = (FONT, 14).into_font().color(&BLACK);
@@ -164,6 +162,8 @@ impl Overlay {
             )?,
             label: line(label, hgt - 42)?,
             legend: line("grey: rigid arm; yellow stripe: twist", hgt - 22)?,
+            clock: Glyphs::new(dejavu::sans::regular(), 16.0)?,
+            regular: Glyphs::new(dejavu::sans::regular(), 14.0)?,
         })
     }
 }

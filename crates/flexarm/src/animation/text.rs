@@ -9,12 +9,27 @@
 //! exactly the pixels a direct `Text` draw would give, whatever lies under the text
 //! (the blending still happens on the frame), at the cost of a few thousand pixel
 //! writes instead of a glyph rasterisation per character.
+//!
+//! The two lines that change (the clock and the end-effector deviation) are drawn by
+//! [`Glyphs`]: plotters' own text layout for its `ab_glyph` fonts (advance and kerning
+//! summed in `f32`, each glyph at the truncated sum, its outline rasterised at the
+//! origin), with each glyph's coverage rasterised once instead of in every frame. The
+//! tests check both against plotters drawing the same text, pixel for pixel.
 
+use std::collections::HashMap;
+
+use ab_glyph::{Font, FontRef, ScaleFont};
 use plotters::prelude::*;
 use plotters::style::TextStyle;
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 
 use super::render::{draw_err, Area};
+
+/// Where plotters puts an element anchored at `pos` on a (root) drawing area of `size`
+/// pixels: moved onto the area, edges included.
+fn on_image(pos: (i32, i32), size: (u32, u32)) -> (i32, i32) {
+    (pos.0.clamp(0, size.0 as i32), pos.1.clamp(0, size.1 as i32))
+}
 
 /// A drawing backend that draws nothing and records the pixels it is asked to blend.
 struct Recorder {
@@ -55,7 +70,8 @@ pub struct Stamp {
 
 impl Stamp {
     /// Records `text` in `style` with its top left corner at `pos` (pixels) on an image
-    /// of `size` = (width, height) pixels: what `Text::new(text, pos, style)` draws.
+    /// of `size` = (width, height) pixels: what `Text::new(text, pos, style)` draws on
+    /// the image's root drawing area.
     pub fn record(
         text: &str,
         pos: (i32, i32),
@@ -66,7 +82,8 @@ impl Stamp {
             size,
             pixels: Vec::new(),
         };
-        rec.draw_text(text, style, pos).map_err(draw_err)?;
+        rec.draw_text(text, style, on_image(pos, size))
+            .map_err(draw_err)?;
         Ok(Self { pixels: rec.pixels })
     }
 
@@ -88,6 +105,85 @@ impl Stamp {
     /// Whether the line draws no pixel (empty or blank text).
     pub fn is_empty(&self) -> bool {
         self.pixels.is_empty()
+    }
+}
+
+/// One glyph's coverage: pixel offsets from the glyph's pen position and opacity.
+#[derive(Clone, Debug, Default)]
+struct Coverage {
+    /// Vertical offset of the glyph's box (pixels).
+    y_shift: i32,
+    /// (x, y, opacity 0 to 1) of every pixel the outline touches, in drawing order.
+    pixels: Vec<(i32, i32, f32)>,
+}
+
+/// Black text in one font and size, drawn as plotters draws it on a root drawing area,
+/// with the glyphs of printable ASCII rasterised once.
+pub struct Glyphs {
+    font: FontRef<'static>,
+    size: f64,
+    cache: HashMap<char, Option<Coverage>>,
+}
+
+impl Glyphs {
+    /// The glyphs of the TrueType font `data` at `size` (pixels, as plotters' font size).
+    pub fn new(data: &'static [u8], size: f64) -> Result<Self, String> {
+        let font = FontRef::try_from_slice(data).map_err(|e| format!("animation font: {e}"))?;
+        let mut g = Self {
+            font,
+            size,
+            cache: HashMap::new(),
+        };
+        g.cache = (' '..='~').map(|c| (c, g.rasterise(c))).collect();
+        Ok(g)
+    }
+
+    /// The coverage of `c` (None: no outline, e.g. a space).
+    fn rasterise(&self, c: char) -> Option<Coverage> {
+        let font = self.font.as_scaled(self.size as f32);
+        let q = font.outline_glyph(font.scaled_glyph(c))?;
+        let y_shift = ((self.size as f32) / 2.0 + q.px_bounds().min.y) as i32;
+        let mut pixels = Vec::new();
+        q.draw(|x, y, a| pixels.push((x as i32, y as i32, a)));
+        Some(Coverage { y_shift, pixels })
+    }
+
+    /// Draws `text` in black with its top left corner at `pos` (pixels) on `area`:
+    /// what `Text::new(text, pos, font.color(&BLACK))` draws there.
+    pub fn draw(&self, area: &Area, text: &str, pos: (i32, i32)) -> Result<(), String> {
+        let font = self.font.as_scaled(self.size as f32);
+        let (w, h) = area.dim_in_pixel();
+        let pos = on_image(pos, (w, h));
+        let (w, h) = (w as i32, h as i32);
+        let mut x_shift = 0f32;
+        let mut prev = None;
+        for c in text.chars() {
+            if let Some(pc) = prev {
+                x_shift += font.kern(font.glyph_id(pc), font.glyph_id(c));
+            }
+            prev = Some(c);
+            let fresh;
+            let glyph = match self.cache.get(&c) {
+                Some(g) => g.as_ref(),
+                None => {
+                    fresh = self.rasterise(c);
+                    fresh.as_ref()
+                }
+            };
+            if let Some(g) = glyph {
+                let dx = pos.0 + x_shift as i32;
+                let dy = pos.1 + g.y_shift;
+                for &(x, y, a) in &g.pixels {
+                    let (x, y) = (x + dx, y + dy);
+                    if x >= 0 && x < w && y >= 0 && y < h {
+                        area.draw_pixel((x, y), &BLACK.mix(a as f64))
+                            .map_err(draw_err)?;
+                    }
+                }
+            }
+            x_shift += font.h_advance(font.glyph_id(c));
+        }
+        Ok(())
     }
 }
 
@@ -122,11 +218,12 @@ mod tests {
             (FONT, 14).into_font(),
             (FONT, 16).into_font().style(FontStyle::Bold),
         ];
-        // The last one runs off the image's right and bottom edges.
+        // Off the right and bottom edges, and left of the image (moved to the edge).
         let lines = [
             ("grey: rigid arm; yellow stripe: twist", (10, 8)),
             ("TFTFEL, 1 kg payload AVAWy", (3, 30)),
             ("clipped at the edge", (150, 50)),
+            ("left of the image", (-4, 20)),
         ];
         for font in &fonts {
             for (text, pos) in lines {
@@ -139,6 +236,41 @@ mod tests {
                 assert!(stamp.len() > 20 * text.len() / 2, "{text}: {}", stamp.len());
                 let stamped = frame(size, |a| stamp.draw(a).unwrap());
                 assert!(direct == stamped, "{text} at {pos:?}: pixels differ");
+                assert!(direct != frame(size, |_| ()), "{text}: nothing drawn");
+            }
+        }
+    }
+
+    #[test]
+    fn glyphs_draw_the_pixels_plotters_draws() {
+        ensure_font();
+        let size = (220, 60);
+        // A bold style keeps the regular font's data in plotters (the style is only
+        // looked up when a font is made from a family name).
+        let fonts = [
+            (14.0, (FONT, 14).into_font()),
+            (16.0, (FONT, 16).into_font().style(FontStyle::Bold)),
+        ];
+        // Kerning pairs (AV, Te, Wy), every digit, characters outside the cache, and
+        // text starting left of the image (plotters moves it to the edge) and running
+        // off the right and bottom edges.
+        let lines = [
+            ("t = 0.12 s  (played 2.5x faster)", (10, 8)),
+            ("end-effector deviation 3.456 mm", (10, 30)),
+            ("AVAWy Te 7890", (10, 20)),
+            ("\u{e9}t\u{e9}", (10, 20)),
+            ("plain text", (-4, 20)),
+            ("clipped -0.001", (150, 50)),
+        ];
+        for (px, font) in &fonts {
+            let glyphs = Glyphs::new(dejavu::sans::regular(), *px).unwrap();
+            for (text, pos) in lines {
+                let direct = frame(size, |a| {
+                    a.draw(&Text::new(text.to_string(), pos, font.color(&BLACK)))
+                        .unwrap()
+                });
+                let drawn = frame(size, |a| glyphs.draw(a, text, pos).unwrap());
+                assert!(direct == drawn, "{text} at {pos:?}, {px} px: pixels differ");
                 assert!(direct != frame(size, |_| ()), "{text}: nothing drawn");
             }
         }
