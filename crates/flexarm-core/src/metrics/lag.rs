@@ -27,7 +27,7 @@
 //! the grid's resolution and converges within the bracket; the answer
 //! resolves the true delay of a shifted copy to well within one sample step.
 
-use super::series::interpolate;
+use super::series::Forward;
 use super::{check_param, check_series, MetricsError};
 
 /// The best-aligning time shift and the residual error there.
@@ -46,10 +46,12 @@ pub struct Lag {
 
 /// RMS of `theta[k] - theta_ref(t[k] - tau)` over the samples `window` (rad).
 fn rms_at(t: &[f64], theta: &[f64], theta_ref: &[f64], window: &[usize], tau: f64) -> f64 {
+    // The window's times increase, so the shifted queries do too.
+    let mut reference = Forward::new(t, theta_ref);
     let sum: f64 = window
         .iter()
         .map(|&k| {
-            let e = theta[k] - interpolate(t, theta_ref, t[k] - tau);
+            let e = theta[k] - reference.at(t[k] - tau);
             e * e
         })
         .sum();

@@ -18,6 +18,45 @@ pub fn interpolate(t: &[f64], y: &[f64], x: f64) -> f64 {
     y[k - 1] + f * (y[k] - y[k - 1])
 }
 
+/// [`interpolate`] for queries that mostly come in increasing order (a shifted copy
+/// of the time axis): the same values, with the interval found by walking on from
+/// the previous query's instead of a binary search (any order stays correct: a
+/// query before the current interval starts a new search).
+pub struct Forward<'a> {
+    t: &'a [f64],
+    y: &'a [f64],
+    /// First index with `t[k] > x` for the last interior query `x` (0 before any).
+    k: usize,
+}
+
+impl<'a> Forward<'a> {
+    /// Interpolation of `y` sampled at `t` (s).
+    pub fn new(t: &'a [f64], y: &'a [f64]) -> Self {
+        Self { t, y, k: 0 }
+    }
+
+    /// `interpolate(t, y, x)`.
+    pub fn at(&mut self, x: f64) -> f64 {
+        let (t, y) = (self.t, self.y);
+        let n = t.len();
+        if x <= t[0] {
+            return y[0];
+        }
+        if x >= t[n - 1] {
+            return y[n - 1];
+        }
+        if self.k == 0 || t[self.k - 1] > x {
+            self.k = t.partition_point(|&tk| tk <= x);
+        }
+        while t[self.k] <= x {
+            self.k += 1;
+        }
+        let k = self.k;
+        let f = (x - t[k - 1]) / (t[k] - t[k - 1]);
+        y[k - 1] + f * (y[k] - y[k - 1])
+    }
+}
+
 /// Time average of `y` over `[a, b]` ∩ `[t[0], t[last]]` (units of `y`):
 /// `(1/(b' - a')) * integral of the piecewise-linear y`, with `y`
 /// interpolated at the window ends. `None` when the intersection has zero
@@ -116,6 +155,27 @@ mod tests {
         assert_eq!(interpolate(&t, &y, 1.0), 2.0);
         assert_eq!(interpolate(&t, &y, 2.0), 0.0);
         assert_eq!(interpolate(&t, &y, 9.0), -2.0);
+    }
+
+    #[test]
+    fn forward_interpolation_equals_interpolate_in_any_order() {
+        let t: Vec<f64> = (0..40)
+            .map(|k| 0.1 * k as f64 + 0.003 * (k % 7) as f64)
+            .collect();
+        let y: Vec<f64> = t.iter().map(|x| (3.0 * x).sin()).collect();
+        let up: Vec<f64> = (0..500).map(|i| -0.3 + 0.0091 * i as f64).collect();
+        let mut queries = up.clone();
+        queries.extend(up.iter().rev());
+        queries.extend(t.iter().copied());
+        queries.extend([2.0, 0.5, 3.5, 0.05, 9.0, -1.0, 1.7]);
+        let mut f = Forward::new(&t, &y);
+        for x in queries {
+            assert_eq!(
+                f.at(x).to_bits(),
+                interpolate(&t, &y, x).to_bits(),
+                "x = {x}"
+            );
+        }
     }
 
     #[test]
