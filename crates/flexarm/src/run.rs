@@ -58,10 +58,12 @@ impl<'a> RunParts<'a> {
 /// Writes every file of the run folder of `p` into the staging folder of `folder`.
 ///
 /// The data files, the plots and the animation are independent, so they are written
-/// side by side (rayon): the animation, the longest, starts at once instead of after
-/// the plots. Every file is complete before this returns; the folder is committed only
-/// afterwards by the caller. When several fail, the error reported is the first in the
-/// order of the files (data, plots, animation and viewer).
+/// side by side: the data files (whose writes wait for the disk) on a thread of their
+/// own, the plots and the animation on rayon's threads, which then never wait for the
+/// disk; the animation, the longest, starts at once instead of after the plots. Every
+/// file is complete before this returns; the folder is committed only afterwards by
+/// the caller. When several fail, the error reported is the first in the order of the
+/// files (data, plots, animation and viewer).
 fn fill_folder(folder: &OutputFolder, p: &RunParts) -> Result<(), CliError> {
     let (outputs, samples) = (&p.loaded.scenario.outputs, &p.result.samples);
     let dir = folder.staging();
@@ -89,8 +91,14 @@ fn fill_folder(folder: &OutputFolder, p: &RunParts) -> Result<(), CliError> {
         }
     };
     let visuals = || crate::visuals::write_run_visuals(dir, outputs, p.model, p.result);
-    let ((data, plots), visuals) = rayon::join(|| rayon::join(data, plots), visuals);
-    data.and(plots).and(visuals)
+    std::thread::scope(|scope| {
+        let data = scope.spawn(data);
+        let (plots, visuals) = rayon::join(plots, visuals);
+        let data = data
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        data.and(plots).and(visuals)
+    })
 }
 
 /// Writes the run folder of an in-memory run at `out` (replaced only when complete),
