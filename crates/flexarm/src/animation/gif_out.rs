@@ -1,7 +1,8 @@
 //! `plots/arm.gif`: the frames of a [`Scene`] drawn in parallel (rayon), mapped onto a
 //! fixed 256-colour palette (a 6 x 6 x 6 colour cube and 40 greys, which holds every
 //! colour [`super::render`] draws) and encoded by the `gif` crate. Each frame after the
-//! first stores only the rectangle that changed, which keeps the file small.
+//! first stores only the rectangle that changed, which keeps the file small; the frames'
+//! LZW compression also runs in parallel, only the writing in order is sequential.
 
 use std::borrow::Cow;
 use std::io::Write;

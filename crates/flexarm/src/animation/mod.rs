@@ -1,5 +1,6 @@
 //! Seeing the arm move: the per-frame geometry of a run ([`scene`]), a fixed perspective
-//! camera ([`camera`]), one frame drawn with plotters ([`render`]) and the looping
+//! camera ([`camera`]), one frame drawn with plotters ([`render`], its text rasterised
+//! once for all frames by [`text`]) and the looping
 //! `plots/arm.gif` ([`gif_out`], encoded by the `gif` crate, a maintained pure-Rust
 //! encoder, so no system tool is needed). The interactive `view.html` uses the same
 //! scene ([`crate::viewer`]).
