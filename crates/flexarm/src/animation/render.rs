@@ -10,6 +10,7 @@ use plotters::prelude::*;
 
 use super::camera::Camera;
 use super::scene::{add, Frame, Scene, V3};
+pub use super::text::{draw_err, Area};
 use super::text::{Glyphs, Stamp};
 use crate::plot::{ensure_font, FONT};
 
@@ -26,14 +27,6 @@ const BOX: [RGBColor; 3] = [
 
 /// Tube widths of links 1 and 2 (pixels).
 const WIDTH: [u32; 2] = [9, 7];
-
-/// Why a frame could not be drawn.
-pub fn draw_err(e: impl std::fmt::Display) -> String {
-    format!("animation frame: {e}")
-}
-
-/// The drawing area of one frame.
-pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 fn px(cam: &Camera, p: V3) -> (i32, i32) {
     let (x, y, _) = cam.project(p);

@@ -23,7 +23,13 @@ use plotters::prelude::*;
 use plotters::style::TextStyle;
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 
-use super::render::{draw_err, Area};
+/// The drawing area of one frame (its root area).
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Why a frame could not be drawn.
+pub fn draw_err(e: impl std::fmt::Display) -> String {
+    format!("animation frame: {e}")
+}
 
 /// Where plotters puts an element anchored at `pos` on a (root) drawing area of `size`
 /// pixels: moved onto the area, edges included.
