@@ -3,7 +3,7 @@
 //! Three of the five lines of an animation frame (the exaggeration, the run's label and
 //! the legend) are the same in every frame, yet drawing text with plotters rasterises
 //! every glyph outline anew each time. [`Stamp::record`] asks plotters to draw a line
-//! once on a [`Recorder`], a backend that only notes each pixel plotters would blend
+//! once on a `Recorder`, a backend that only notes each pixel plotters would blend
 //! and with which colour and opacity; [`Stamp::draw`] replays those pixels onto a
 //! frame in the same order through the frame's own backend. The frame therefore gets
 //! exactly the pixels a direct `Text` draw would give, whatever lies under the text
