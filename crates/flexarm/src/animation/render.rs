@@ -7,10 +7,11 @@
 //! quantize without error except for anti-aliased text, which is grey on white.
 
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
 use super::camera::Camera;
 use super::scene::{add, Frame, Scene, V3};
+pub use super::text::{draw_err, Area};
+use super::text::{Glyphs, Stamp};
 use crate::plot::{ensure_font, FONT};
 
 const LINK: [RGBColor; 2] = [RGBColor(0, 102, 204), RGBColor(204, 51, 0)];
@@ -27,13 +28,6 @@ const BOX: [RGBColor; 3] = [
 /// Tube widths of links 1 and 2 (pixels).
 const WIDTH: [u32; 2] = [9, 7];
 
-/// Why a frame could not be drawn.
-pub fn draw_err(e: impl std::fmt::Display) -> String {
-    format!("animation frame: {e}")
-}
-
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-
 fn px(cam: &Camera, p: V3) -> (i32, i32) {
     let (x, y, _) = cam.project(p);
     (x.round() as i32, y.round() as i32)
@@ -44,14 +38,15 @@ fn polyline(area: &Area, pts: Vec<(i32, i32)>, c: RGBColor, w: u32) -> Result<()
         .map_err(draw_err)
 }
 
-/// Draws frame `f` of `scene` on `area` (already sized) with camera `cam`; `label` is
-/// the run's one-line description, `speed` the playback speed-up (1 = real time).
+/// Draws frame `f` of `scene` on `area` (already sized) with camera `cam`; `overlay`
+/// holds the static lines of text (for the size of `area`), `speed` is the playback
+/// speed-up (1 = real time).
 pub fn draw_frame(
     area: &Area,
     scene: &Scene,
     cam: &Camera,
     f: &Frame,
-    label: &str,
+    overlay: &Overlay,
     speed: f64,
 ) -> Result<(), String> {
     ensure_font();
@@ -116,29 +111,52 @@ pub fn draw_frame(
         edge.push(edge[0]);
         polyline(area, edge, RGBColor(0, 51, 0), 1)?;
     }
-    // Text.
-    let font = (FONT, 14).into_font();
-    let bold = (FONT, 16).into_font().style(FontStyle::Bold);
-    let text = |s: String, y: i32, f: &plotters::style::FontDesc| {
-        area.draw(&Text::new(s, (10, y), f.color(&BLACK)))
-            .map_err(draw_err)
-    };
+    // Text: the two lines that change, the three that do not from `overlay`, in the
+    // order they were always drawn (blending makes the order matter where they touch).
     let mut clock = format!("t = {:.2} s", f.t);
     if speed > 1.0 {
         clock += &format!("  (played {speed:.3}x faster)").replace(".000x", "x");
     }
-    text(clock, 8, &bold)?;
-    text(format!("elastic deflections drawn x{x}"), 30, &font)?;
-    text(
-        format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev),
-        48,
-        &font,
-    )?;
-    let (_, hgt) = area.dim_in_pixel();
-    text(label.to_string(), hgt as i32 - 42, &font)?;
-    text(
-        "grey: rigid arm; yellow stripe: twist".into(),
-        hgt as i32 - 22,
-        &font,
-    )
+    overlay.clock.draw(area, &clock, (10, 8))?;
+    overlay.deflections.draw(area)?;
+    let deviation = format!("end-effector deviation {:.3} mm", 1e3 * f.ee_dev);
+    overlay.regular.draw(area, &deviation, (10, 48))?;
+    overlay.label.draw(area)?;
+    overlay.legend.draw(area)
+}
+
+/// The text of the frames of an animation: the lines that are the same in every frame
+/// rasterised once ([`Stamp`]: the exaggeration, the run's label and the legend) and
+/// the two fonts of the lines that change ([`Glyphs`]).
+pub struct Overlay {
+    deflections: Stamp,
+    label: Stamp,
+    legend: Stamp,
+    /// The clock's font, 16 px. It was always asked for in bold, but plotters keeps
+    /// the regular face's data when a style is set on a font (`FontDesc::style`), so
+    /// the frames show it regular; so does this, to keep every frame as it was.
+    clock: Glyphs,
+    /// The other lines' font (14 px).
+    regular: Glyphs,
+}
+
+impl Overlay {
+    /// The text of the frames of `scene` with the run's one-line `label`, on images of
+    /// `size` = (width, height) pixels.
+    pub fn new(scene: &Scene, label: &str, size: (u32, u32)) -> Result<Self, String> {
+        ensure_font();
+        let style = (FONT, 14).into_font().color(&BLACK);
+        let line = |s: &str, y: i32| Stamp::record(s, (10, y), &style, size);
+        let hgt = size.1 as i32;
+        Ok(Self {
+            deflections: line(
+                &format!("elastic deflections drawn x{}", scene.exaggeration),
+                30,
+            )?,
+            label: line(label, hgt - 42)?,
+            legend: line("grey: rigid arm; yellow stripe: twist", hgt - 22)?,
+            clock: Glyphs::new(dejavu::sans::regular(), 16.0)?,
+            regular: Glyphs::new(dejavu::sans::regular(), 14.0)?,
+        })
+    }
 }
