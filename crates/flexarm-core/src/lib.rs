@@ -90,6 +90,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod benchmark;
+pub mod codegen;
 pub mod control;
 pub mod integrate;
 pub mod linear;

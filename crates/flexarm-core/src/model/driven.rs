@@ -35,7 +35,7 @@ impl Dynamics {
         if self.joint2_locked() {
             accel[1] = Some(0.0);
         }
-        self.terms(q, qd, &mut ws.terms);
+        self.terms_in(q, qd, ws);
         ws.terms.bias_into(&mut ws.rhs);
         ws.rhs.neg_mut();
         let n = self.dof();

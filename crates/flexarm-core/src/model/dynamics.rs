@@ -11,6 +11,7 @@ use num_dual::Dual64;
 
 use super::inertia::{ElasticData, MassData};
 use super::inverse_dynamics::inverse_dynamics_at;
+use super::kernel::{buffer_lengths, Attached};
 use super::kinematics::Geometry;
 use super::mass_bias::{evaluate, evaluate_forces, Terms};
 use super::scalar::Real;
@@ -43,6 +44,18 @@ pub struct Workspace {
     pub(super) rhs: DVector<f64>,
     /// Joints whose acceleration was given at the last forward evaluation.
     pub(super) locked: [bool; 2],
+    /// The compiled kernel, if one is attached ([`Dynamics::attach_kernel`]).
+    pub(super) kernel: Option<Attached>,
+    /// Input and output buffers of the kernel.
+    pub(super) kx: Vec<f64>,
+    pub(super) ky: Vec<f64>,
+}
+
+impl Workspace {
+    /// Whether a compiled kernel is attached (used with the model it was attached for).
+    pub fn is_compiled(&self) -> bool {
+        self.kernel.is_some()
+    }
 }
 
 /// A failure of the equations of motion.
@@ -92,6 +105,7 @@ impl Dynamics {
     /// A workspace sized for this model.
     pub fn workspace(&self) -> Workspace {
         let n = self.dof();
+        let (nx, ny) = buffer_lengths(n);
         Workspace {
             terms: Terms::new(n),
             dual: Terms::new(n),
@@ -103,6 +117,9 @@ impl Dynamics {
             spare: DMatrix::zeros(n, n),
             rhs: DVector::zeros(n),
             locked: [false; 2],
+            kernel: None,
+            kx: vec![0.0; nx],
+            ky: vec![0.0; ny],
         }
     }
 
@@ -252,6 +269,19 @@ impl Dynamics {
         for i in 0..n {
             jac[(i, n + i)] = 1.0;
             ws.qdd_dual[i] = Dual64::from(qdd[i]);
+        }
+        if self.derivatives_in(q, qd, &qdd, ws) {
+            for dir in 0..2 * n {
+                for r in 0..n {
+                    ws.rhs[r] = -ws.ky[dir * n + r];
+                }
+                lock_rows(ws);
+                solve(ws);
+                for r in 0..n {
+                    jac[(n + r, dir)] = ws.rhs[r];
+                }
+            }
+            return Ok(());
         }
         let (g, md, ed) = (&self.geometry, &self.mass, &self.elastic);
         for dir in 0..2 * n {

@@ -7,6 +7,7 @@ pub mod geometric_jacobian;
 pub mod inertia;
 pub mod inverse_dynamics;
 pub mod jacobians;
+pub mod kernel;
 pub mod kinematics;
 pub mod layout;
 pub mod linearize;
@@ -23,4 +24,5 @@ pub mod torsion_table;
 
 pub use arm::{ArmModel, BuildError};
 pub use dynamics::{Dynamics, DynamicsError, Energy, Workspace};
+pub use kernel::{Kernel, KernelError, KernelInfo};
 pub use spec::{ModelKind, ModelSpec};

@@ -1,6 +1,7 @@
 //! The arm under a controller as a first-order system `x' = f(t, x)`, x = [q, qdot].
 
 use std::cell::RefCell;
+use std::sync::Arc;
 
 use nalgebra::DMatrix;
 
@@ -8,6 +9,8 @@ use crate::control::Controller;
 use crate::integrate::OdeSystem;
 use crate::model::dynamics::{Dynamics, Workspace};
 use crate::model::inertia::MAX_DOF;
+use crate::model::kernel::Kernel;
+use crate::model::ArmModel;
 use crate::model::torsion_table::TorsionTable;
 use crate::trajectory::Reference;
 
@@ -83,7 +86,36 @@ impl<'a, C: Controller + ?Sized> ArmSystem<'a, C> {
     }
 }
 
+/// The compiled kernel a run of `model` uses ([`Kernel::shared`]): none with link 1's
+/// configuration-dependent torsion table (the model's mass data change with theta2, so the
+/// generic code serves it), nor where the host's code generator fails (the run then uses
+/// the generic code, with the same results).
+pub fn run_kernel(model: &ArmModel) -> Option<Arc<Kernel>> {
+    if model.link1_torsion.is_some() {
+        return None;
+    }
+    Kernel::shared(&model.dynamics).ok()
+}
+
 impl<C: Controller + ?Sized> ArmSystem<'_, C> {
+    /// With the model's compiled kernel (`None`: the generic code). The kernel must have
+    /// been traced from this system's model; another one is ignored. With link 1's torsion
+    /// table the evaluations use a varied copy of the model, which the kernel does not serve.
+    pub fn with_kernel(mut self, kernel: Option<Arc<Kernel>>) -> Self {
+        if let Some(k) = kernel {
+            let ws = &mut self.scratch.get_mut().ws;
+            if self.dynamics.attach_kernel(ws, k).is_err() {
+                debug_assert!(false, "kernel of another model");
+            }
+        }
+        self
+    }
+
+    /// Whether the right-hand side and the Jacobian use a compiled kernel.
+    pub fn is_compiled(&self) -> bool {
+        self.table.is_none() && self.scratch.borrow().ws.is_compiled()
+    }
+
     /// The last failure of the equations of motion since the last accepted step:
     /// time (s) of the evaluation and the reason.
     pub fn last_failure(&self) -> Option<(f64, String)> {

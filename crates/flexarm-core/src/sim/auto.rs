@@ -15,7 +15,7 @@
 //! again from t0 (its probe is not continued: the probe runs see no output times and no
 //! observer), so `auto` costs the probe's work plus the chosen method's own run.
 
-use super::arm_system::ArmSystem;
+use super::arm_system::{run_kernel, ArmSystem};
 use super::initial::InitialState;
 use crate::control::Controller;
 use crate::integrate::{
@@ -93,7 +93,8 @@ pub fn auto_probe<C: Controller + ?Sized>(
     solver: &SolverOptions,
 ) -> Vec<ProbeResult> {
     let system = ArmSystem::new(&model.dynamics, controller)
-        .with_link1_torsion(model.link1_torsion.as_ref());
+        .with_link1_torsion(model.link1_torsion.as_ref())
+        .with_kernel(run_kernel(model));
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
     let span = [0.0, end_time];

@@ -11,7 +11,7 @@ mod sample;
 mod simulate;
 pub mod validity;
 
-pub use arm_system::ArmSystem;
+pub use arm_system::{run_kernel, ArmSystem};
 pub use auto::{
     auto_method, auto_method_probe, auto_probe, auto_probe_costs, AUTO_CANDIDATES,
     AUTO_PROBE_SHARE, AUTO_PROBE_STEPS, AUTO_STARTUP_ALLOWANCE,

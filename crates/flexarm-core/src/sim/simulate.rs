@@ -4,7 +4,7 @@ use std::fmt;
 use std::ops::ControlFlow;
 use std::str::FromStr;
 
-use super::arm_system::{drive_state, ArmSystem};
+use super::arm_system::{drive_state, run_kernel, ArmSystem};
 use super::auto::auto_method_probe;
 use super::initial::InitialState;
 use super::sample::Sample;
@@ -121,6 +121,9 @@ pub struct SimResult {
     pub status: Status,
     /// Energy drift over the samples.
     pub energy: EnergyDrift,
+    /// Whether the right-hand side and the Jacobian ran as compiled code
+    /// ([`run_kernel`](super::run_kernel)); false means the generic code, with the same results.
+    pub compiled: bool,
 }
 
 /// Bad simulation options.
@@ -207,7 +210,9 @@ pub fn simulate<C: Controller + ?Sized>(
         }
     };
     controller.reset(); // the probe must leave no held command behind
-    let system = ArmSystem::new(d, controller).with_link1_torsion(model.link1_torsion.as_ref());
+    let system = ArmSystem::new(d, controller)
+        .with_link1_torsion(model.link1_torsion.as_ref())
+        .with_kernel(run_kernel(model));
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let mut ws = d.workspace();
     let t_out = opts.output_times();
@@ -282,6 +287,7 @@ pub fn simulate<C: Controller + ?Sized>(
         stats,
         status,
         energy,
+        compiled: system.is_compiled(),
     })
 }
 

@@ -1,0 +1,212 @@
+//! The compiled kernels against the generic code they were traced from: M, every part of h,
+//! the forward dynamics and the state Jacobian bit for bit (up to the sign of zeros) at
+//! random states far from the trace point, for every kind of model; the tape interpreter
+//! against the compiled code; the model check; no allocation in the compiled path.
+
+mod common;
+use common::alloc_count::{allocations, Counting};
+
+use std::sync::Arc;
+
+use flexarm_core::benchmark::fall::fall_model;
+use flexarm_core::codegen::Compiled;
+use flexarm_core::control::Passive;
+use flexarm_core::integrate::OdeSystem;
+use flexarm_core::model::arm::ArmModel;
+use flexarm_core::model::kernel::{derivatives_tape, terms_tape};
+use flexarm_core::model::spec::{ModelKind, ModelSpec};
+use flexarm_core::model::{Dynamics, Kernel, KernelError, Workspace};
+use flexarm_core::modes::ModeFamily;
+use flexarm_core::params::presets;
+use flexarm_core::sim::ArmSystem;
+use nalgebra::DMatrix;
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+    fn vec(&mut self, n: usize, joint: f64, elastic: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| if i < 2 { joint } else { elastic } * self.next())
+            .collect()
+    }
+}
+
+/// Every kind of model: the fall, each thesis preset with 1 and 3 modes per field (both
+/// mode families, damped), geometric stiffening, one-link arms.
+fn models() -> Vec<(String, ArmModel)> {
+    let p = presets::thesis();
+    let mut v = vec![("fall".to_string(), fall_model().unwrap().0)];
+    for kind in ModelKind::ALL {
+        for modes in [1, 3] {
+            let family = if modes == 1 {
+                ModeFamily::ClampedLoaded
+            } else {
+                ModeFamily::ClampedFree
+            };
+            let spec = ModelSpec::new(kind)
+                .with_modes(modes)
+                .with_family(family)
+                .with_damping(0.02);
+            let name = format!("{} {modes} modes", kind.name());
+            v.push((name, ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap()));
+        }
+    }
+    let stiff = ModelSpec::new(ModelKind::Tftfel)
+        .with_modes(2)
+        .with_stiffening(true);
+    v.push(("tftfel stiffening".into(), ArmModel::new(&p, &stiff, [0.26, 0.26]).unwrap()));
+    for kind in [ModelKind::Rr, ModelKind::Tftfel] {
+        let spec = ModelSpec::new(kind).with_links(1).with_modes(2);
+        let name = format!("{} one link", kind.name());
+        v.push((name, ArmModel::new(&p, &spec, [0.0, 0.7]).unwrap()));
+    }
+    v
+}
+
+/// The bits of `x` with a zero's sign dropped.
+fn bits(x: f64) -> u64 {
+    if x == 0.0 {
+        0
+    } else {
+        x.to_bits()
+    }
+}
+
+fn assert_same(what: &str, a: &[f64], b: &[f64]) {
+    assert_eq!(a.len(), b.len());
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        assert_eq!(bits(*x), bits(*y), "{what}[{i}]: compiled {x:e}, generic {y:e}");
+    }
+}
+
+fn compiled_workspace(d: &Dynamics) -> Workspace {
+    let mut ws = d.workspace();
+    d.attach_kernel(&mut ws, Arc::new(Kernel::new(d).unwrap())).unwrap();
+    assert!(ws.is_compiled());
+    ws
+}
+
+#[test]
+fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
+    let mut rng = Rng(29);
+    for (name, m) in models() {
+        let d = &m.dynamics;
+        let n = m.dof();
+        let kernel = Kernel::new(d).unwrap();
+        let info = kernel.info();
+        println!(
+            "{name}: n = {n}, tape nodes: terms {}, derivatives {}; trace {:.1} ms, compile {:.1} ms",
+            info.terms_nodes,
+            info.derivatives_nodes,
+            1e3 * info.trace_s,
+            1e3 * info.compile_s
+        );
+        let mut wc = d.workspace();
+        d.attach_kernel(&mut wc, Arc::new(kernel)).unwrap();
+        let mut wg = d.workspace();
+        let (mut ac, mut ag) = (vec![0.0; n], vec![0.0; n]);
+        let (mut jc, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
+        for s in 0..20 {
+            let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
+            let tau = [5.0 * rng.next(), 3.0 * rng.next()];
+            let accel = if s % 4 == 3 { [Some(rng.next()), None] } else { [None; 2] };
+            let tc = d.forward_driven(&q, &qd, tau, accel, &mut wc, &mut ac).unwrap();
+            let tg = d.forward_driven(&q, &qd, tau, accel, &mut wg, &mut ag).unwrap();
+            assert_same(&format!("{name} M"), wc.terms.mass.as_slice(), wg.terms.mass.as_slice());
+            for (part, c, g) in [
+                ("coriolis", &wc.terms.coriolis, &wg.terms.coriolis),
+                ("gravity", &wc.terms.gravity, &wg.terms.gravity),
+                ("elastic", &wc.terms.elastic, &wg.terms.elastic),
+                ("damping", &wc.terms.damping, &wg.terms.damping),
+            ] {
+                assert_same(&format!("{name} {part}"), c.as_slice(), g.as_slice());
+            }
+            assert_same(&format!("{name} qddot"), &ac, &ag);
+            assert_same(&format!("{name} torques"), &tc, &tg);
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wc, &mut jc).unwrap();
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg).unwrap();
+            assert_same(&format!("{name} Jacobian"), jc.as_slice(), jg.as_slice());
+        }
+    }
+}
+
+#[test]
+fn the_interpreter_and_the_compiled_code_give_the_same_bits() {
+    let p = presets::thesis();
+    let spec = ModelSpec::new(ModelKind::Tftfel).with_modes(2).with_damping(0.02);
+    let m = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
+    let mut rng = Rng(5);
+    for tape in [terms_tape(&m.dynamics), derivatives_tape(&m.dynamics)] {
+        let code = Compiled::new(&tape).unwrap();
+        let mut out = vec![0.0; tape.outputs().len()];
+        for _ in 0..20 {
+            let x = rng.vec(tape.inputs(), 3.0, 1.0);
+            code.call(&x, &mut out);
+            let want = tape.eval(&x);
+            for (a, b) in out.iter().zip(&want) {
+                assert_eq!(a.to_bits(), b.to_bits());
+            }
+        }
+    }
+}
+
+#[test]
+fn a_kernel_serves_only_its_own_model() {
+    let p = presets::thesis();
+    let a = ArmModel::new(&p, &ModelSpec::new(ModelKind::Tftfel), [0.26, 0.26]).unwrap();
+    let b = ArmModel::new(&p, &ModelSpec::new(ModelKind::Tftfel), [0.5, 0.26]).unwrap();
+    let mut other = p.clone();
+    other.payload.mass *= 2.0;
+    let c = ArmModel::new(&other, &ModelSpec::new(ModelKind::Tftfel), [0.26, 0.26]).unwrap();
+    let k = Arc::new(Kernel::new(&a.dynamics).unwrap());
+    let mut ws = c.dynamics.workspace();
+    let refused = c.dynamics.attach_kernel(&mut ws, k.clone());
+    assert_eq!(refused, Err(KernelError::OtherModel));
+    assert!(!ws.is_compiled());
+    // The same model built again (another start pose does not change it) is accepted.
+    assert!(b.dynamics == a.dynamics);
+    b.dynamics.attach_kernel(&mut ws, k).unwrap();
+    // Used with another model (here the heavier payload), the workspace falls back to the
+    // generic code: the result is that model's.
+    let n = a.dof();
+    let (q, qd) = (vec![0.3; n], vec![0.2; n]);
+    let (mut x, mut y) = (vec![0.0; n], vec![0.0; n]);
+    c.dynamics.forward(&q, &qd, [1.0, 0.5], &mut ws, &mut x).unwrap();
+    let mut plain = c.dynamics.workspace();
+    c.dynamics.forward(&q, &qd, [1.0, 0.5], &mut plain, &mut y).unwrap();
+    assert_same("other model", &x, &y);
+}
+
+#[test]
+fn the_compiled_right_hand_side_and_jacobian_do_not_allocate() {
+    let p = presets::thesis();
+    let spec = ModelSpec::new(ModelKind::Tftfel).with_modes(2);
+    let m = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
+    let n = m.dof();
+    let kernel = Arc::new(Kernel::new(&m.dynamics).unwrap());
+    let system = ArmSystem::new(&m.dynamics, &Passive).with_kernel(Some(kernel));
+    assert!(system.is_compiled());
+    let x: Vec<f64> = (0..2 * n).map(|i| 0.3 + 1e-4 * i as f64).collect();
+    let mut dx = vec![0.0; 2 * n];
+    let mut jac = DMatrix::zeros(2 * n, 2 * n);
+    let count = |f: &mut dyn FnMut()| {
+        f();
+        let before = allocations();
+        for _ in 0..10 {
+            f();
+        }
+        allocations() - before
+    };
+    let rhs = count(&mut || system.rhs(0.4, &x, &mut dx));
+    let jacobian = count(&mut || system.jacobian(0.4, &x, &mut jac));
+    assert_eq!((rhs, jacobian), (0, 0), "allocations in 10 calls");
+    let _ = compiled_workspace(&m.dynamics);
+}
