@@ -2,9 +2,10 @@
 //! counts, e.g. `valgrind --tool=callgrind`).
 //!
 //! `cargo run --release -p flexarm-core --example profile_forward -- [forward|jacobian]
-//! [MODEL] [MODES] [CALLS]`, by default `forward tftfel 1 20000`, at the state of the
-//! `dynamics` bench.
+//! [MODEL] [MODES] [CALLS] [compiled|generic]`, by default `forward tftfel 1 20000 generic`,
+//! at the state of the `dynamics` bench (`compiled`: with the model's compiled kernel).
 use flexarm_core::model::arm::ArmModel;
+use flexarm_core::model::Kernel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
 use flexarm_core::params::presets;
 use nalgebra::DMatrix;
@@ -24,6 +25,10 @@ fn main() {
         .collect();
     let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.05 * i as f64).collect();
     let mut ws = m.dynamics.workspace();
+    if arg(4, "generic") == "compiled" {
+        let k = std::sync::Arc::new(Kernel::new(&m.dynamics).expect("kernel"));
+        m.dynamics.attach_kernel(&mut ws, k).expect("same model");
+    }
     let mut qdd = vec![0.0; n];
     let mut jac = DMatrix::zeros(2 * n, 2 * n);
     let mut s = 0.0;

@@ -249,8 +249,9 @@ fn crate_src(name: &str) -> PathBuf {
 
 /// The layer of each top-level core module; a module may import only lower layers.
 /// `metrics` (pure functions over sampled series) and `names` may import nothing.
-const LAYERS: [(&str, u8); 11] = [
+const LAYERS: [(&str, u8); 12] = [
     ("params", 0),
+    ("codegen", 0),
     ("modes", 1),
     ("model", 2),
     ("integrate", 3),

@@ -5,13 +5,15 @@
 //! allocates.
 
 use std::fmt;
+use std::sync::Arc;
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 use num_dual::Dual64;
 
+use crate::codegen::Compiled;
+
 use super::inertia::{ElasticData, MassData};
 use super::inverse_dynamics::inverse_dynamics_at;
-use super::kernel::{buffer_lengths, Attached};
 use super::kinematics::Geometry;
 use super::mass_bias::{evaluate, evaluate_forces, Terms};
 use super::scalar::Real;
@@ -49,6 +51,20 @@ pub struct Workspace {
     /// Input and output buffers of the kernel.
     pub(super) kx: Vec<f64>,
     pub(super) ky: Vec<f64>,
+}
+
+/// The compiled functions of a kernel attached to a workspace ([`Dynamics::attach_kernel`]),
+/// with the address of the model they were attached for.
+#[derive(Clone, Debug)]
+pub(super) struct Attached {
+    pub(super) terms: Arc<Compiled>,
+    pub(super) derivatives: Arc<Compiled>,
+    pub(super) owner: usize,
+}
+
+/// Length of the kernel input and output buffers of a model with `n` coordinates.
+fn buffer_lengths(n: usize) -> (usize, usize) {
+    (3 * n, (n * (n + 1) / 2 + 4 * n).max(2 * n * n))
 }
 
 impl Workspace {

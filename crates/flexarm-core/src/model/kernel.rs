@@ -16,7 +16,8 @@
 //! that, and a workspace uses its kernel only with the very `Dynamics` value it was attached
 //! with (same address), falling back to the generic code otherwise. Since the fields of
 //! `Dynamics` are public, a model changed in place after the attachment is not detected:
-//! attach after the model is final (the simulation does, with the model borrowed for the run).
+//! attach after the model is final (the simulation does, with the model borrowed for the
+//! whole run).
 
 use std::fmt;
 use std::sync::{Arc, Mutex};
@@ -24,7 +25,7 @@ use std::time::Instant;
 
 use num_dual::Dual;
 
-use super::dynamics::{Dynamics, Workspace};
+use super::dynamics::{Attached, Dynamics, Workspace};
 use super::inverse_dynamics::inverse_dynamics_at;
 use super::mass_bias::Terms;
 use crate::codegen::{trace, Compiled, JitError, Tape, Traced};
@@ -32,8 +33,8 @@ use crate::codegen::{trace, Compiled, JitError, Tape, Traced};
 /// The compiled terms and derivatives of one model.
 pub struct Kernel {
     model: Dynamics,
-    terms: Compiled,
-    derivatives: Compiled,
+    terms: Arc<Compiled>,
+    derivatives: Arc<Compiled>,
     info: KernelInfo,
 }
 
@@ -77,13 +78,6 @@ impl fmt::Debug for Kernel {
             .field("info", &self.info)
             .finish_non_exhaustive()
     }
-}
-
-/// A kernel attached to a workspace, with the address of the model it was attached for.
-#[derive(Clone, Debug)]
-pub(super) struct Attached {
-    kernel: Arc<Kernel>,
-    owner: usize,
 }
 
 /// The trace point: a generic state (no branch of the model depends on it).
@@ -154,8 +148,8 @@ impl Kernel {
         };
         Ok(Self {
             model: d.clone(),
-            terms: compiled_terms,
-            derivatives: compiled_derivatives,
+            terms: Arc::new(compiled_terms),
+            derivatives: Arc::new(compiled_derivatives),
             info,
         })
     }
@@ -193,11 +187,6 @@ impl Kernel {
     }
 }
 
-/// Length of the kernel input and output buffers of a model with `n` coordinates.
-pub(super) fn buffer_lengths(n: usize) -> (usize, usize) {
-    (3 * n, (n * (n + 1) / 2 + 4 * n).max(2 * n * n))
-}
-
 impl Dynamics {
     /// Lets `ws` evaluate this model with `kernel` (checked: it must have been traced from a
     /// model equal to this one). The workspace then uses it only with this very value.
@@ -206,19 +195,17 @@ impl Dynamics {
             return Err(KernelError::OtherModel);
         }
         ws.kernel = Some(Attached {
-            kernel,
+            terms: kernel.terms.clone(),
+            derivatives: kernel.derivatives.clone(),
             owner: self as *const Dynamics as usize,
         });
         Ok(())
     }
 
     /// The kernel attached to `ws` for this very model, if any.
-    fn attached<'w>(&self, kernel: &'w Option<Attached>) -> Option<&'w Kernel> {
+    fn attached<'w>(&self, kernel: &'w Option<Attached>) -> Option<&'w Attached> {
         let a = kernel.as_ref()?;
-        (a.owner == self as *const Dynamics as usize).then(|| {
-            debug_assert!(a.kernel.is_for(self), "model changed after attaching a kernel");
-            &*a.kernel
-        })
+        (a.owner == self as *const Dynamics as usize).then_some(a)
     }
 
     /// M and the parts of h at (q, qdot) into `ws.terms`: compiled when a kernel is attached.
