@@ -5,8 +5,8 @@
 //! [MODEL] [MODES] [CALLS] [compiled|generic]`, by default `forward tftfel 1 20000 generic`,
 //! at the state of the `dynamics` bench (`compiled`: with the model's compiled kernel).
 use flexarm_core::model::arm::ArmModel;
-use flexarm_core::model::Kernel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
+use flexarm_core::model::Kernel;
 use flexarm_core::params::presets;
 use nalgebra::DMatrix;
 

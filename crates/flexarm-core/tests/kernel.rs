@@ -62,7 +62,10 @@ fn models() -> Vec<(String, ArmModel)> {
     let stiff = ModelSpec::new(ModelKind::Tftfel)
         .with_modes(2)
         .with_stiffening(true);
-    v.push(("tftfel stiffening".into(), ArmModel::new(&p, &stiff, [0.26, 0.26]).unwrap()));
+    v.push((
+        "tftfel stiffening".into(),
+        ArmModel::new(&p, &stiff, [0.26, 0.26]).unwrap(),
+    ));
     for kind in [ModelKind::Rr, ModelKind::Tftfel] {
         let spec = ModelSpec::new(kind).with_links(1).with_modes(2);
         let name = format!("{} one link", kind.name());
@@ -83,13 +86,18 @@ fn bits(x: f64) -> u64 {
 fn assert_same(what: &str, a: &[f64], b: &[f64]) {
     assert_eq!(a.len(), b.len());
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert_eq!(bits(*x), bits(*y), "{what}[{i}]: compiled {x:e}, generic {y:e}");
+        assert_eq!(
+            bits(*x),
+            bits(*y),
+            "{what}[{i}]: compiled {x:e}, generic {y:e}"
+        );
     }
 }
 
 fn compiled_workspace(d: &Dynamics) -> Workspace {
     let mut ws = d.workspace();
-    d.attach_kernel(&mut ws, Arc::new(Kernel::new(d).unwrap())).unwrap();
+    d.attach_kernel(&mut ws, Arc::new(Kernel::new(d).unwrap()))
+        .unwrap();
     assert!(ws.is_compiled());
     ws
 }
@@ -117,10 +125,22 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
         for s in 0..20 {
             let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
             let tau = [5.0 * rng.next(), 3.0 * rng.next()];
-            let accel = if s % 4 == 3 { [Some(rng.next()), None] } else { [None; 2] };
-            let tc = d.forward_driven(&q, &qd, tau, accel, &mut wc, &mut ac).unwrap();
-            let tg = d.forward_driven(&q, &qd, tau, accel, &mut wg, &mut ag).unwrap();
-            assert_same(&format!("{name} M"), wc.terms.mass.as_slice(), wg.terms.mass.as_slice());
+            let accel = if s % 4 == 3 {
+                [Some(rng.next()), None]
+            } else {
+                [None; 2]
+            };
+            let tc = d
+                .forward_driven(&q, &qd, tau, accel, &mut wc, &mut ac)
+                .unwrap();
+            let tg = d
+                .forward_driven(&q, &qd, tau, accel, &mut wg, &mut ag)
+                .unwrap();
+            assert_same(
+                &format!("{name} M"),
+                wc.terms.mass.as_slice(),
+                wg.terms.mass.as_slice(),
+            );
             for (part, c, g) in [
                 ("coriolis", &wc.terms.coriolis, &wg.terms.coriolis),
                 ("gravity", &wc.terms.gravity, &wg.terms.gravity),
@@ -131,8 +151,10 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
             }
             assert_same(&format!("{name} qddot"), &ac, &ag);
             assert_same(&format!("{name} torques"), &tc, &tg);
-            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wc, &mut jc).unwrap();
-            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg).unwrap();
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wc, &mut jc)
+                .unwrap();
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg)
+                .unwrap();
             assert_same(&format!("{name} Jacobian"), jc.as_slice(), jg.as_slice());
         }
     }
@@ -141,7 +163,9 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
 #[test]
 fn the_interpreter_and_the_compiled_code_give_the_same_bits() {
     let p = presets::thesis();
-    let spec = ModelSpec::new(ModelKind::Tftfel).with_modes(2).with_damping(0.02);
+    let spec = ModelSpec::new(ModelKind::Tftfel)
+        .with_modes(2)
+        .with_damping(0.02);
     let m = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
     let mut rng = Rng(5);
     for tape in [terms_tape(&m.dynamics), derivatives_tape(&m.dynamics)] {
@@ -179,9 +203,13 @@ fn a_kernel_serves_only_its_own_model() {
     let n = a.dof();
     let (q, qd) = (vec![0.3; n], vec![0.2; n]);
     let (mut x, mut y) = (vec![0.0; n], vec![0.0; n]);
-    c.dynamics.forward(&q, &qd, [1.0, 0.5], &mut ws, &mut x).unwrap();
+    c.dynamics
+        .forward(&q, &qd, [1.0, 0.5], &mut ws, &mut x)
+        .unwrap();
     let mut plain = c.dynamics.workspace();
-    c.dynamics.forward(&q, &qd, [1.0, 0.5], &mut plain, &mut y).unwrap();
+    c.dynamics
+        .forward(&q, &qd, [1.0, 0.5], &mut plain, &mut y)
+        .unwrap();
     assert_same("other model", &x, &y);
 }
 

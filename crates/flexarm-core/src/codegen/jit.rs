@@ -20,6 +20,11 @@ use cranelift_module::{default_libcall_names, FuncId, Linkage, Module};
 use super::op::{Binary, Op, Unary};
 use super::tape::Tape;
 
+/// Cranelift's optimization level. A tape is already folded, shared and pruned, which is
+/// what the `speed` level's e-graph pass would add; `none` keeps instruction selection and
+/// register allocation and costs less time to compile (measured in docs/integrators.md).
+const OPT_LEVEL: &str = "none";
+
 /// The signature of a compiled tape.
 type RawFn = unsafe extern "C" fn(*const f64, *mut f64);
 
@@ -80,7 +85,7 @@ impl Compiled {
         let mut flags = settings::builder();
         flags.set("use_colocated_libcalls", "false").map_err(err)?;
         flags.set("is_pic", "false").map_err(err)?;
-        flags.set("opt_level", "speed").map_err(err)?;
+        flags.set("opt_level", OPT_LEVEL).map_err(err)?;
         let isa = cranelift_native::builder()
             .map_err(err)?
             .finish(settings::Flags::new(flags))
@@ -180,7 +185,8 @@ fn build(module: &mut JITModule, tape: &Tape) -> Result<FuncId, JitError> {
         v.push(val);
     }
     for (k, &node) in tape.outputs().iter().enumerate() {
-        b.ins().store(flags, v[node as usize], out, offset(k as u32)?);
+        b.ins()
+            .store(flags, v[node as usize], out, offset(k as u32)?);
     }
     b.ins().return_(&[]);
     b.finalize(module.target_config());

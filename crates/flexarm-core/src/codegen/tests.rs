@@ -105,7 +105,9 @@ fn every_function_gives_the_bits_of_f64_interpreted_and_compiled() {
             assert_eq!(t.eval(&[x, y])[0].to_bits(), k.apply(x, y).to_bits());
         }
     }
-    let t = trace(&[1.0, 2.0, 3.0], |x, out| out.push(DualNum::mul_add(&x[0], x[1], x[2])));
+    let t = trace(&[1.0, 2.0, 3.0], |x, out| {
+        out.push(DualNum::mul_add(&x[0], x[1], x[2]))
+    });
     let mut got = [0.0];
     Compiled::new(&t).unwrap().call(&[0.1, 0.2, 0.3], &mut got);
     assert_eq!(got[0].to_bits(), 0.1_f64.mul_add(0.2, 0.3).to_bits());

@@ -163,7 +163,10 @@ impl Traced {
             _ => None,
         });
         match inner {
-            Some(a) => Self { id: a, val: -self.val },
+            Some(a) => Self {
+                id: a,
+                val: -self.val,
+            },
             None => Self::record(|_| Op::Neg(self.id), -self.val),
         }
     }

@@ -126,7 +126,9 @@ pub fn derivatives_tape(d: &Dynamics) -> Tape {
                 qds[i] = Dual::new(qd[i], if dir == n + i { one } else { zero });
             }
             let same_q = dir > n;
-            inverse_dynamics_at(g, md, ed, d.gravity, &qs, &qds, &qdd, &mut t, &mut r, same_q);
+            inverse_dynamics_at(
+                g, md, ed, d.gravity, &qs, &qds, &qdd, &mut t, &mut r, same_q,
+            );
             out.extend(r.iter().map(|v| v.eps));
         }
     })
@@ -190,7 +192,11 @@ impl Kernel {
 impl Dynamics {
     /// Lets `ws` evaluate this model with `kernel` (checked: it must have been traced from a
     /// model equal to this one). The workspace then uses it only with this very value.
-    pub fn attach_kernel(&self, ws: &mut Workspace, kernel: Arc<Kernel>) -> Result<(), KernelError> {
+    pub fn attach_kernel(
+        &self,
+        ws: &mut Workspace,
+        kernel: Arc<Kernel>,
+    ) -> Result<(), KernelError> {
         if !kernel.is_for(self) {
             return Err(KernelError::OtherModel);
         }

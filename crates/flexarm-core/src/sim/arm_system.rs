@@ -10,8 +10,8 @@ use crate::integrate::OdeSystem;
 use crate::model::dynamics::{Dynamics, Workspace};
 use crate::model::inertia::MAX_DOF;
 use crate::model::kernel::Kernel;
-use crate::model::ArmModel;
 use crate::model::torsion_table::TorsionTable;
+use crate::model::ArmModel;
 use crate::trajectory::Reference;
 
 /// Scratch of one system (interior mutability: the integrator calls through `&self`).
