@@ -187,7 +187,7 @@ fn a_kernel_serves_only_its_own_model() {
     let p = presets::thesis();
     let a = ArmModel::new(&p, &ModelSpec::new(ModelKind::Tftfel), [0.26, 0.26]).unwrap();
     let b = ArmModel::new(&p, &ModelSpec::new(ModelKind::Tftfel), [0.5, 0.26]).unwrap();
-    let mut other = p.clone();
+    let mut other = p;
     other.payload.mass *= 2.0;
     let c = ArmModel::new(&other, &ModelSpec::new(ModelKind::Tftfel), [0.26, 0.26]).unwrap();
     let k = Arc::new(Kernel::new(&a.dynamics).unwrap());

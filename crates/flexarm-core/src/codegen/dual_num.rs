@@ -55,10 +55,10 @@ macro_rules! binary_ops {
 }
 
 binary_ops! {
-    Add add AddAssign add_assign => Traced::add;
-    Sub sub SubAssign sub_assign => Traced::sub;
-    Mul mul MulAssign mul_assign => Traced::mul;
-    Div div DivAssign div_assign => Traced::div;
+    Add add AddAssign add_assign => Traced::plus;
+    Sub sub SubAssign sub_assign => Traced::minus;
+    Mul mul MulAssign mul_assign => Traced::times;
+    Div div DivAssign div_assign => Traced::divide;
     Rem rem RemAssign rem_assign => |a, b| a.binary(Binary::Rem, b);
 }
 
@@ -66,7 +66,7 @@ impl Neg for Traced {
     type Output = Traced;
     #[inline]
     fn neg(self) -> Traced {
-        Traced::neg(self)
+        Traced::negate(self)
     }
 }
 

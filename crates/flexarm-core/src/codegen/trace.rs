@@ -154,7 +154,7 @@ impl Traced {
     }
 
     /// `-self`, with `-(-x) = x`.
-    pub fn neg(self) -> Self {
+    pub fn negate(self) -> Self {
         if self.is_constant() {
             return Self::constant(-self.val);
         }
@@ -172,7 +172,7 @@ impl Traced {
     }
 
     /// `self + b`.
-    pub fn add(self, b: Self) -> Self {
+    pub fn plus(self, b: Self) -> Self {
         let val = self.val + b.val;
         if self.is_constant() && b.is_constant() {
             return Self::constant(val);
@@ -187,7 +187,7 @@ impl Traced {
     }
 
     /// `self - b`.
-    pub fn sub(self, b: Self) -> Self {
+    pub fn minus(self, b: Self) -> Self {
         let val = self.val - b.val;
         if self.is_constant() && b.is_constant() {
             return Self::constant(val);
@@ -196,13 +196,13 @@ impl Traced {
             return self;
         }
         if self.is(0.0) {
-            return b.neg();
+            return b.negate();
         }
         Self::record(|r| Op::Sub(r.node(self), r.node(b)), val)
     }
 
     /// `self * b`.
-    pub fn mul(self, b: Self) -> Self {
+    pub fn times(self, b: Self) -> Self {
         let val = self.val * b.val;
         if self.is_constant() && b.is_constant() {
             return Self::constant(val);
@@ -215,14 +215,14 @@ impl Traced {
                 return other;
             }
             if one.is(-1.0) {
-                return other.neg();
+                return other.negate();
             }
         }
         Self::record(|r| commutative(r, self, b, Op::Mul), val)
     }
 
     /// `self / b`.
-    pub fn div(self, b: Self) -> Self {
+    pub fn divide(self, b: Self) -> Self {
         let val = self.val / b.val;
         if self.is_constant() && b.is_constant() {
             return Self::constant(val);
@@ -234,7 +234,7 @@ impl Traced {
             return self;
         }
         if b.is(-1.0) {
-            return self.neg();
+            return self.negate();
         }
         Self::record(|r| Op::Div(r.node(self), r.node(b)), val)
     }
