@@ -1,6 +1,6 @@
 //! [`Traced`] as a scalar of the generic physics: operators, num-traits and num-dual's
 //! [`DualNum`] (and so `model::scalar::Real`). Every method records operations on the tape
-//! (see [`trace`](super::trace) for what comparisons mean).
+//! (see the module [`trace`](mod@super::trace) for what comparisons mean).
 
 use std::cmp::Ordering;
 use std::fmt;
