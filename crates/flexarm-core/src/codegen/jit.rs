@@ -79,13 +79,35 @@ fn err(e: impl fmt::Display) -> JitError {
     JitError(e.to_string())
 }
 
+/// How registers are allocated: the trade between compile time and the code's speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Allocation {
+    /// Cranelift's backtracking allocator: the faster code, for a tape that is called often
+    /// (the terms: every right-hand side).
+    Thorough,
+    /// Cranelift's single-pass allocator: 2 to 4 x less compile time (measured on the model's
+    /// tapes, docs/integrators.md), more spills; for a large tape that is called rarely (the
+    /// derivatives: one call per Jacobian).
+    Fast,
+}
+
 impl Compiled {
-    /// Compiles `tape` for the host.
+    /// Compiles `tape` for the host with the thorough register allocation.
     pub fn new(tape: &Tape) -> Result<Self, JitError> {
+        Self::with_allocation(tape, Allocation::Thorough)
+    }
+
+    /// Compiles `tape` for the host with the given register allocation.
+    pub fn with_allocation(tape: &Tape, allocation: Allocation) -> Result<Self, JitError> {
         let mut flags = settings::builder();
         flags.set("use_colocated_libcalls", "false").map_err(err)?;
         flags.set("is_pic", "false").map_err(err)?;
         flags.set("opt_level", OPT_LEVEL).map_err(err)?;
+        let regalloc = match allocation {
+            Allocation::Thorough => "backtracking",
+            Allocation::Fast => "single_pass",
+        };
+        flags.set("regalloc_algorithm", regalloc).map_err(err)?;
         let isa = cranelift_native::builder()
             .map_err(err)?
             .finish(settings::Flags::new(flags))

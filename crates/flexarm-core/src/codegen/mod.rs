@@ -11,7 +11,7 @@ pub mod op;
 pub mod tape;
 pub mod trace;
 
-pub use jit::{Compiled, JitError};
+pub use jit::{Allocation, Compiled, JitError};
 pub use op::{Binary, Op, Unary};
 pub use tape::{Tape, TapeCounts};
 pub use trace::{trace, Traced};

@@ -3,7 +3,7 @@
 
 use num_dual::{Dual64, DualNum};
 
-use super::{trace, Binary, Compiled, Op, Tape, Traced, Unary};
+use super::{trace, Allocation, Binary, Compiled, Op, Tape, Traced, Unary};
 
 /// The tape of `f` of two inputs traced at (0.7, -1.3).
 fn tape2(f: impl Fn(Traced, Traced) -> Vec<Traced>) -> Tape {
@@ -85,14 +85,20 @@ fn every_function_gives_the_bits_of_f64_interpreted_and_compiled() {
     let at = [0.37, 0.81];
     for u in Unary::ALL {
         let t = trace(&at, |x, out| out.push(x[0].unary(u)));
-        let code = Compiled::new(&t).unwrap();
-        for x in [0.37, 0.93, -0.42, 2.5, 1e-3] {
-            let want = u.apply(x);
-            let mut got = [0.0];
-            code.call(&[x, 0.0], &mut got);
-            let interp = t.eval(&[x, 0.0])[0];
-            assert_eq!(interp.to_bits(), want.to_bits(), "{u:?} at {x}");
-            assert_eq!(got[0].to_bits(), want.to_bits(), "{u:?} compiled at {x}");
+        for allocation in [Allocation::Thorough, Allocation::Fast] {
+            let code = Compiled::with_allocation(&t, allocation).unwrap();
+            for x in [0.37, 0.93, -0.42, 2.5, 1e-3] {
+                let want = u.apply(x);
+                let mut got = [0.0];
+                code.call(&[x, 0.0], &mut got);
+                let interp = t.eval(&[x, 0.0])[0];
+                assert_eq!(interp.to_bits(), want.to_bits(), "{u:?} at {x}");
+                assert_eq!(
+                    got[0].to_bits(),
+                    want.to_bits(),
+                    "{u:?} {allocation:?} at {x}"
+                );
+            }
         }
     }
     for k in Binary::ALL {

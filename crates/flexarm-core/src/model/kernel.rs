@@ -28,7 +28,7 @@ use num_dual::Dual;
 use super::dynamics::{Attached, Dynamics, Workspace};
 use super::inverse_dynamics::inverse_dynamics_at;
 use super::mass_bias::Terms;
-use crate::codegen::{trace, Compiled, JitError, Tape, Traced};
+use crate::codegen::{trace, Allocation, Compiled, JitError, Tape, Traced};
 
 /// The compiled terms and derivatives of one model.
 pub struct Kernel {
@@ -141,7 +141,10 @@ impl Kernel {
         let (terms, derivatives) = (terms_tape(d), derivatives_tape(d));
         let traced = Instant::now();
         let compiled_terms = Compiled::new(&terms).map_err(KernelError::Compile)?;
-        let compiled_derivatives = Compiled::new(&derivatives).map_err(KernelError::Compile)?;
+        // The derivatives are five to six times the terms' size and are called once per
+        // Jacobian: the fast allocation saves most of the compile time.
+        let compiled_derivatives = Compiled::with_allocation(&derivatives, Allocation::Fast)
+            .map_err(KernelError::Compile)?;
         let info = KernelInfo {
             terms_nodes: terms.len(),
             derivatives_nodes: derivatives.len(),
