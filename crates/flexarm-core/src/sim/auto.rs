@@ -22,7 +22,7 @@
 
 use std::ops::ControlFlow;
 
-use super::arm_system::ArmSystem;
+use super::arm_system::{run_kernel, ArmSystem};
 use super::initial::InitialState;
 use crate::control::Controller;
 use crate::integrate::{
@@ -176,7 +176,8 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
     sink: &mut dyn ProbeSink,
 ) -> Vec<ProbeResult> {
     let system = ArmSystem::new(&model.dynamics, controller)
-        .with_link1_torsion(model.link1_torsion.as_ref());
+        .with_link1_torsion(model.link1_torsion.as_ref())
+        .with_kernel(run_kernel(model));
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());

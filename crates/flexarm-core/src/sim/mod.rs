@@ -11,7 +11,7 @@ mod sample;
 mod simulate;
 pub mod validity;
 
-pub use arm_system::ArmSystem;
+pub use arm_system::{run_kernel, ArmSystem};
 pub use auto::{
     auto_candidates, auto_method, auto_method_probe, auto_method_probe_into, auto_probe,
     auto_probe_costs, auto_probe_into, stiffness_index, ProbeSink, AUTO_CANDIDATES,
