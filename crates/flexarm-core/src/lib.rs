@@ -25,11 +25,15 @@
 //!   locked-joint modal analysis and [`model::observe`] the physical outputs.
 //!   Everything that touches the physics is generic over the scalar
 //!   ([`model::scalar::Real`]), so dual numbers give exact derivatives.
+//! * [`codegen`]: a tracing scalar that records the generic physics as a tape of
+//!   operations (shared, folded, pruned) and compiles it in process with Cranelift;
+//!   [`model::kernel`] traces the model's terms and state-Jacobian derivatives into
+//!   such kernels, which the runs use (with the generic code's bits).
 //! * [`integrate`]: stiff (BDF, ESDIRK34, TR-BDF2) and explicit (Tsit45)
 //!   integrators from diffsol, the Verner pairs and Radau IIA from
-//!   differential-equations and, with the `cvode` feature, SUNDIALS CVODE's
-//!   variable-order Adams, behind a small [`integrate::OdeSystem`] trait, with
-//!   dense output, statistics, failure reporting and the probe behind `auto`.
+//!   differential-equations and, with the `cvode` (system SUNDIALS) or
+//!   `cvode-vendored` (bundled) feature, SUNDIALS CVODE's variable-order
+//!   Adams, behind a small [`integrate::OdeSystem`] trait, with dense output, statistics, failure reporting and the probe behind `auto`.
 //! * [`control`]: geared DC servos and the joint control laws of the thesis
 //!   (individual joint control, gravity feedforward, nonlinear feedback,
 //!   computed torque, flexible feedback), each a [`control::Controller`]; the
@@ -41,8 +45,9 @@
 //!   integrator and an observer into a run of [`sim::Sample`]s; `auto` picks the
 //!   method by a probe of the run's first steps ([`sim::auto_method_probe`]).
 //!
-//! The modules import one way, params -> modes -> model -> {integrate, trajectory}
-//! -> control -> sim, with metrics a leaf (`docs/architecture.md`; checked by
+//! The modules import one way, codegen -> params -> modes -> model -> {integrate,
+//! trajectory} -> control -> sim (codegen at the bottom, importing nothing of the crate),
+//! with metrics a leaf (`docs/architecture.md`; checked by
 //! `tests/layering.rs`).
 //!
 //! Units are SI throughout (m, kg, s, rad, N, N m); the model is documented in
