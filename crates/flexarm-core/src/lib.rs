@@ -33,7 +33,8 @@
 //!   integrators from diffsol, the Verner pairs and Radau IIA from
 //!   differential-equations and, with the `cvode` (system SUNDIALS) or
 //!   `cvode-vendored` (bundled) feature, SUNDIALS CVODE's variable-order
-//!   Adams, behind a small [`integrate::OdeSystem`] trait, with dense output, statistics, failure reporting and the probe behind `auto`.
+//!   Adams, behind a small [`integrate::OdeSystem`] trait, with dense output,
+//!   statistics, failure reporting and the probe behind `auto`.
 //! * [`control`]: geared DC servos and the joint control laws of the thesis
 //!   (individual joint control, gravity feedforward, nonlinear feedback,
 //!   computed torque, flexible feedback), each a [`control::Controller`]; the
