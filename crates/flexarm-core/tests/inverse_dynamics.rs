@@ -5,6 +5,9 @@
 // Index loops mirror the sums of the equations being checked.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+use common::rng::Rng;
+
 use flexarm_core::benchmark::fall::fall_model;
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::inverse_dynamics::inverse_dynamics;
@@ -13,21 +16,6 @@ use flexarm_core::model::spec::{ModelKind, ModelSpec};
 use flexarm_core::modes::ModeFamily;
 use flexarm_core::params::presets;
 use nalgebra::DMatrix;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, joint: f64, elastic: f64) -> Vec<f64> {
-        (0..n)
-            .map(|i| if i < 2 { joint } else { elastic } * self.next())
-            .collect()
-    }
-}
 
 fn models() -> Vec<ArmModel> {
     let mut v = vec![fall_model().unwrap().0];

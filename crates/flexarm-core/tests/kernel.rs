@@ -5,6 +5,7 @@
 
 mod common;
 use common::alloc_count::{allocations, Counting};
+use common::rng::Rng;
 
 use std::sync::Arc;
 
@@ -23,21 +24,6 @@ use nalgebra::DMatrix;
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, joint: f64, elastic: f64) -> Vec<f64> {
-        (0..n)
-            .map(|i| if i < 2 { joint } else { elastic } * self.next())
-            .collect()
-    }
-}
 
 /// Every kind of model: the fall, each thesis preset with 1 and 3 modes per field (both
 /// mode families, damped), geometric stiffening, one-link arms.

@@ -6,6 +6,9 @@
 // Index loops mirror the sums of the equations being checked.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+use common::rng::Rng;
+
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::mass_bias::Terms;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
@@ -14,33 +17,24 @@ use flexarm_core::params::presets;
 use nalgebra::{DMatrix, SymmetricEigen};
 use num_dual::Dual64;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    /// A state with joint angles up to +-pi, deflections up to 3 cm, twists up to 0.05 rad.
-    fn state(&mut self, m: &ArmModel) -> (Vec<f64>, Vec<f64>) {
-        let n = m.dof();
-        let lay = m.dynamics.geometry.layout;
-        let q = (0..n)
-            .map(|i| {
-                let s = if i < 2 {
-                    3.1
-                } else if i < 2 + lay.torsion[0] + lay.torsion[1] {
-                    0.05
-                } else {
-                    0.03
-                };
-                s * self.next()
-            })
-            .collect();
-        let qd = (0..n).map(|_| 2.0 * self.next()).collect();
-        (q, qd)
-    }
+/// A state with joint angles up to +-pi, deflections up to 3 cm, twists up to 0.05 rad.
+fn state(rng: &mut Rng, m: &ArmModel) -> (Vec<f64>, Vec<f64>) {
+    let n = m.dof();
+    let lay = m.dynamics.geometry.layout;
+    let q = (0..n)
+        .map(|i| {
+            let s = if i < 2 {
+                3.1
+            } else if i < 2 + lay.torsion[0] + lay.torsion[1] {
+                0.05
+            } else {
+                0.03
+            };
+            s * rng.next()
+        })
+        .collect();
+    let qd = (0..n).map(|_| 2.0 * rng.next()).collect();
+    (q, qd)
 }
 
 fn models() -> Vec<ArmModel> {
@@ -85,7 +79,7 @@ fn mass_matrix_is_symmetric_positive_definite() {
     for m in models() {
         let mut t = Terms::<f64>::new(m.dof());
         for _ in 0..10 {
-            let (q, qd) = rng.state(&m);
+            let (q, qd) = state(&mut rng, &m);
             m.dynamics.terms(&q, &qd, &mut t);
             let asym = (&t.mass - t.mass.transpose()).amax();
             assert!(asym == 0.0, "asymmetry {asym}");
@@ -141,7 +135,7 @@ fn ad_derivatives_match_central_differences() {
         // Elastic coordinates near their static size (tens of micrometres): far
         // from equilibrium the elastic accelerations reach 1e7 and finite
         // differences drown in round-off.
-        let (mut q, mut qd) = rng.state(&m);
+        let (mut q, mut qd) = state(&mut rng, &m);
         for i in 2..n {
             q[i] *= 1e-3;
             qd[i] *= 1e-3;
@@ -207,7 +201,7 @@ fn power_balance_holds_at_random_states() {
         let mut ws = d.workspace();
         let mut dual = Terms::<Dual64>::new(n);
         for _ in 0..4 {
-            let (q, qd) = rng.state(&m);
+            let (q, qd) = state(&mut rng, &m);
             let tau = [5.0 * rng.next(), 2.0 * rng.next()];
             let mut qdd = vec![0.0; n];
             d.forward(&q, &qd, tau, &mut ws, &mut qdd).unwrap();
@@ -248,7 +242,7 @@ fn normalization_and_quadrature_order_change_no_physical_output() {
         )
         .unwrap();
         let n = a.dof();
-        let (q, qd) = rng.state(&a);
+        let (q, qd) = state(&mut rng, &a);
         let to_b = |v: &[f64]| -> Vec<f64> {
             v.iter()
                 .enumerate()

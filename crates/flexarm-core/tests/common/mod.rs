@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod alloc_count;
+pub mod rng;
 pub mod snapshot;
 
 use nalgebra::Matrix3;
