@@ -103,7 +103,8 @@ pub struct SimulationSection {
     /// `simulation.output_dt`: output sample interval (s, > 0, <= end_time). Default 0.002.
     pub output_dt: f64,
     /// `simulation.method`: auto, bdf, esdirk34, trbdf2, radau5 (stiff) or rk, vern8, vern9
-    /// (explicit); auto probes rk, bdf and esdirk34 on the first steps and keeps the cheapest.
+    /// (explicit); auto races bdf, esdirk34 and rk on the run itself
+    /// (a race run that reaches the end is the run) and keeps the cheapest.
     /// Default `auto`.
     pub method: String,
     /// `simulation.rtol`: relative tolerance (1e-13 <= rtol < 1). Default 1e-6.
