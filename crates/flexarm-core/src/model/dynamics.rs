@@ -286,41 +286,16 @@ impl Dynamics {
             jac[(i, n + i)] = 1.0;
             ws.qdd_dual[i] = Dual64::from(qdd[i]);
         }
-        if self.derivatives_in(q, qd, &qdd, ws) {
-            for dir in 0..2 * n {
+        // dr/dx column by column: from the compiled derivatives when a kernel is attached,
+        // otherwise one dual pass of the inverse dynamics per column.
+        let compiled = self.derivatives_in(q, qd, &qdd, ws);
+        for dir in 0..2 * n {
+            if compiled {
                 for r in 0..n {
                     ws.rhs[r] = -ws.ky[dir * n + r];
                 }
-                lock_rows(ws);
-                solve(ws);
-                for r in 0..n {
-                    jac[(n + r, dir)] = ws.rhs[r];
-                }
-            }
-            return Ok(());
-        }
-        let (g, md, ed) = (&self.geometry, &self.mass, &self.elastic);
-        for dir in 0..2 * n {
-            for i in 0..n {
-                ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
-                ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
-            }
-            // The qdot columns all have q without derivative part: the pose and its
-            // columns of the first of them serve the others.
-            inverse_dynamics_at(
-                g,
-                md,
-                ed,
-                self.gravity,
-                &ws.q_dual,
-                &ws.qd_dual,
-                &ws.qdd_dual,
-                &mut ws.dual,
-                &mut ws.r_dual,
-                dir > n,
-            );
-            for r in 0..n {
-                ws.rhs[r] = -ws.r_dual[r].eps;
+            } else {
+                self.dual_column(q, qd, dir, ws);
             }
             lock_rows(ws);
             solve(ws);
@@ -329,6 +304,33 @@ impl Dynamics {
             }
         }
         Ok(())
+    }
+
+    /// `-dr/dx_dir` into `ws.rhs` by one dual pass of the inverse dynamics at
+    /// `qddot = ws.qdd_dual`, seeded in state direction `dir`.
+    fn dual_column(&self, q: &[f64], qd: &[f64], dir: usize, ws: &mut Workspace) {
+        let n = self.dof();
+        for i in 0..n {
+            ws.q_dual[i] = Dual64::new(q[i], if dir == i { 1.0 } else { 0.0 });
+            ws.qd_dual[i] = Dual64::new(qd[i], if dir == n + i { 1.0 } else { 0.0 });
+        }
+        // The qdot columns all have q without derivative part: the pose and its
+        // columns of the first of them serve the others.
+        inverse_dynamics_at(
+            &self.geometry,
+            &self.mass,
+            &self.elastic,
+            self.gravity,
+            &ws.q_dual,
+            &ws.qd_dual,
+            &ws.qdd_dual,
+            &mut ws.dual,
+            &mut ws.r_dual,
+            dir > n,
+        );
+        for r in 0..n {
+            ws.rhs[r] = -ws.r_dual[r].eps;
+        }
     }
 
     /// The same Jacobian as [`state_jacobian`](Self::state_jacobian) by an independent route:
