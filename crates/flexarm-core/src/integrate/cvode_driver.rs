@@ -29,7 +29,7 @@ use nalgebra::DMatrix;
 use sundials_sys as sun;
 
 use super::cvode_context::{capture_messages, create_context};
-use super::diffsol_driver::Drive;
+use super::drive::{failed, Drive};
 use super::options::SolverOptions;
 use super::solution::{panic_message, Status};
 use super::stats::SolverStats;
@@ -312,7 +312,6 @@ pub(crate) fn drive_cvode<S: OdeSystem + ?Sized>(
         matrix: ptr::null_mut(),
         solver: ptr::null_mut(),
     };
-    let failed = |time: f64, reason: String| Status::Failed { time, reason };
     let status = match setup(&mut cv, &data, x0, options, [t0, t_end]) {
         Err(msg) => failed(t0, format!("solver setup failed: {msg}")),
         Ok(()) => step_loop(&cv, &data, t_end, d),
@@ -339,101 +338,63 @@ fn step_loop<S: OdeSystem + ?Sized>(
     t_end: f64,
     d: &mut Drive<'_, '_>,
 ) -> Status {
+    match steps(cv, data, t_end, d) {
+        Ok(()) => Status::Complete,
+        Err(status) => status,
+    }
+}
+
+/// The loop of [`step_loop`]: `Ok` when the run is complete, otherwise how it ended.
+fn steps<S: OdeSystem + ?Sized>(
+    cv: &Cvode,
+    data: &UserData<'_, S>,
+    t_end: f64,
+    d: &mut Drive<'_, '_>,
+) -> Result<(), Status> {
     let (mem, n) = (cv.mem, data.n);
-    let failed = |time: f64, reason: String| Status::Failed { time, reason };
+    let mut buf = vec![0.0; n];
     let mut t = d.t_out[0];
     loop {
-        d.t_last = t;
-        if counter(mem, sun::CVodeGetNumSteps) >= d.max_steps {
-            return failed(
-                t,
-                format!(
-                    "maximum number of steps ({}) reached at t = {t} s before t_end = {t_end} s",
-                    d.max_steps
-                ),
-            );
-        }
+        d.check_step_count(counter(mem, sun::CVodeGetNumSteps), t)?;
         let mut t_new = t;
         // SAFETY: `mem` and `cv.y` are live; `t_new` is a valid output location.
         let flag = unsafe { sun::CVode(mem, t_end, cv.y, &mut t_new, sun::CV_ONE_STEP as c_int) };
         if let Some(msg) = data.panic.borrow_mut().take() {
-            return failed(t, format!("internal panic in the system: {msg}"));
+            return Err(failed(t, format!("internal panic in the system: {msg}")));
         }
         if flag < 0 {
             let msg = data.message.borrow();
-            return failed(
+            return Err(failed(
                 t,
                 format!("CVODE error at t = {t} s: {} ({msg})", flag_words(flag)),
-            );
+            ));
         }
         // SAFETY: `cv.y` is live with length n and not written until the next `CVode` call.
         let y = unsafe { slice(cv.y, n) };
-        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-            return failed(
-                t,
-                format!("state component {i} became non-finite (NaN or infinity) in the step from t = {t} s to {t_new} s"),
-            );
-        }
-        if let Err(msg) = data.system.check(t_new, y) {
-            return failed(
-                t_new,
-                format!("system check failed at t = {t_new} s: {msg}"),
-            );
-        }
-        d.t_last = t_new;
+        d.accept(data.system, t, t_new, y)?;
         let at_end = flag == sun::CV_TSTOP_RETURN as c_int || t_new >= t_end;
-
-        // dense output for every requested time inside (t, t_new]
-        while d.next < d.t_out.len() && (d.t_out[d.next] <= t_new || at_end) {
-            let ts = d.t_out[d.next];
-            let flow = if ts >= t_new {
-                (d.sink)(ts, y)
-            } else {
-                // SAFETY: `mem`, `cv.dky` live; `ts` lies in the last step.
-                let flag = unsafe { sun::CVodeGetDky(mem, ts, 0, cv.dky) };
-                if flag != 0 {
-                    return failed(
-                        t_new,
-                        format!("interpolation at t = {ts} s failed: {}", flag_words(flag)),
-                    );
-                }
-                // SAFETY: `cv.dky` is live with length n.
-                let x = unsafe { slice(cv.dky, n) };
-                if x.iter().any(|v| !v.is_finite()) {
-                    return failed(
-                        t_new,
-                        format!("interpolated state at t = {ts} s is non-finite"),
-                    );
-                }
-                (d.sink)(ts, x)
-            };
-            d.next += 1;
-            if flow.is_break() {
-                return Status::Stopped { time: ts };
+        d.emit(t_new, at_end, y, &mut buf, |ts, out| {
+            // SAFETY: `mem`, `cv.dky` live; `ts` lies in the last step.
+            let flag = unsafe { sun::CVodeGetDky(mem, ts, 0, cv.dky) };
+            if flag != 0 {
+                return Err(flag_words(flag).to_string());
             }
+            // SAFETY: `cv.dky` is live with length n.
+            out.copy_from_slice(unsafe { slice(cv.dky, n) });
+            Ok(())
+        })?;
+        if at_end || d.all_emitted() {
+            return Ok(());
         }
-        if at_end || d.next >= d.t_out.len() {
-            return Status::Complete;
-        }
-        if let Some(f) = d.on_step.as_mut() {
-            let steps = counter(mem, sun::CVodeGetNumSteps);
-            let setups = counter(mem, sun::CVodeGetNumLinSolvSetups);
-            if f(steps, t_new, setups).is_break() {
-                return Status::Stopped { time: t_new };
-            }
-        }
+        d.observe_step(
+            counter(mem, sun::CVodeGetNumSteps),
+            t_new,
+            counter(mem, sun::CVodeGetNumLinSolvSetups),
+        )?;
         let mut h_next = 0.0;
         // SAFETY: `mem` is live; `h_next` is a valid output location.
         unsafe { sun::CVodeGetCurrentStep(mem, &mut h_next) };
-        if h_next.is_nan() || h_next.abs() < d.h_min {
-            return failed(
-                t_new,
-                format!(
-                    "step size collapsed to {h_next:e} s (below {:e} s) at t = {t_new} s",
-                    d.h_min
-                ),
-            );
-        }
+        d.check_step_size(h_next, t_new)?;
         t = t_new;
     }
 }

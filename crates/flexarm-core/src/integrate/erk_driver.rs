@@ -28,7 +28,7 @@ use differential_equations::ode::{OrdinaryNumericalMethod, ODE};
 use differential_equations::status::Status as DeStatus;
 use differential_equations::traits::State;
 
-use super::diffsol_driver::Drive;
+use super::drive::{failed, non_finite_state, Drive};
 use super::solution::Status;
 use super::stats::SolverStats;
 use super::system::OdeSystem;
@@ -107,136 +107,90 @@ where
 {
     let ode = Counted::new(system);
     let mut stats = SolverStats::default();
-    let (t0, t_end) = (d.t_out[0], d.t_out[d.t_out.len() - 1]);
-    let failed = |time: f64, reason: String| Status::Failed { time, reason };
-    let status = 'run: {
-        if let Err(e) = solver.init(&ode, t0, t_end, &x0) {
-            break 'run failed(t0, format!("solver setup failed: {}", describe(&e)));
-        }
-        // the end is reached when what is left is below a few ulps of t_end
-        let tiny = 4.0 * f64::EPSILON * t_end.abs().max(t_end - t0);
-        loop {
-            let t = solver.t();
-            d.t_last = t;
-            if stats.steps >= d.max_steps {
-                break 'run failed(
-                    t,
-                    format!(
-                        "maximum number of steps ({}) reached at t = {t} s before t_end = {t_end} s",
-                        d.max_steps
-                    ),
-                );
-            }
-            if t + solver.h() > t_end {
-                solver.set_h(t_end - t);
-            }
-            let h_try = solver.h();
-            match solver.step(&ode) {
-                Ok(e) => {
-                    stats.jacobian_evals += e.jacobian;
-                    stats.lu_factorizations += e.decompositions;
-                    stats.newton_iterations += e.newton;
-                }
-                Err(e) => {
-                    break 'run failed(t, format!("solver error at t = {t} s: {}", describe(&e)))
-                }
-            }
-            if matches!(solver.status(), DeStatus::RejectedStep) {
-                stats.error_test_failures += 1;
-                // a non-finite stage (e.g. the RHS failed) gives a NaN error estimate, and the
-                // crate's controller a NaN step: shrink by 4 and retry, as after a bad estimate
-                let h_new = solver.h().abs();
-                if h_new.is_nan() || h_new >= h_try.abs() {
-                    solver.set_h(0.25 * h_try);
-                }
-                let h = solver.h();
-                if h.is_nan() || h.abs() < d.h_min {
-                    break 'run failed(
-                        t,
-                        format!(
-                            "step size collapsed to {h:e} s (below {:e} s) at t = {t} s",
-                            d.h_min
-                        ),
-                    );
-                }
-                continue;
-            }
-            let t_new = solver.t();
-            if let Some(i) = solver.y().as_ref().iter().position(|v| !v.is_finite()) {
-                // the crate accepts a step whose error estimate is NaN: undo it (restart from
-                // the last good state) and retry with a quarter of the step, like a rejection
-                let h_retry = 0.25 * h_try;
-                if h_retry.abs() < d.h_min {
-                    break 'run failed(
-                        t,
-                        format!("state component {i} became non-finite (NaN or infinity) in the step from t = {t} s to {t_new} s"),
-                    );
-                }
-                let y_good = solver.y_prev().clone();
-                if let Err(e) = solver.init(&ode, t, t_end, &y_good) {
-                    break 'run failed(t, format!("solver restart failed: {}", describe(&e)));
-                }
-                solver.set_h(h_retry);
-                stats.error_test_failures += 1;
-                continue;
-            }
-            stats.steps += 1;
-            if let Err(msg) = system.check(t_new, solver.y().as_ref()) {
-                break 'run failed(
-                    t_new,
-                    format!("system check failed at t = {t_new} s: {msg}"),
-                );
-            }
-            d.t_last = t_new;
-            let at_end = t_end - t_new <= tiny;
-            while d.next < d.t_out.len() && (d.t_out[d.next] <= t_new || at_end) {
-                let ts = d.t_out[d.next];
-                let flow = if ts >= t_new {
-                    (d.sink)(ts, solver.y().as_ref())
-                } else {
-                    let x = match solver.interpolate(ts) {
-                        Ok(x) => x,
-                        Err(e) => {
-                            break 'run failed(
-                                t_new,
-                                format!("interpolation at t = {ts} s failed: {}", describe(&e)),
-                            )
-                        }
-                    };
-                    if x.as_ref().iter().any(|v| !v.is_finite()) {
-                        break 'run failed(
-                            t_new,
-                            format!("interpolated state at t = {ts} s is non-finite"),
-                        );
-                    }
-                    (d.sink)(ts, x.as_ref())
-                };
-                d.next += 1;
-                if flow.is_break() {
-                    break 'run Status::Stopped { time: ts };
-                }
-            }
-            if at_end || d.next >= d.t_out.len() {
-                break 'run Status::Complete;
-            }
-            if let Some(f) = d.on_step.as_mut() {
-                if f(stats.steps, t_new, 0).is_break() {
-                    break 'run Status::Stopped { time: t_new };
-                }
-            }
-            let h_next = solver.h();
-            if h_next.is_nan() || h_next.abs() < d.h_min {
-                break 'run failed(
-                    t_new,
-                    format!(
-                        "step size collapsed to {h_next:e} s (below {:e} s) at t = {t_new} s",
-                        d.h_min
-                    ),
-                );
-            }
-        }
+    let status = match steps(&mut solver, &ode, x0, d, &mut stats) {
+        Ok(()) => Status::Complete,
+        Err(status) => status,
     };
     stats.rejected_steps = stats.error_test_failures;
     stats.rhs_evals = ode.rhs.get();
     (status, stats)
+}
+
+/// The loop of [`drive_de`]: `Ok` when the run is complete, otherwise how it ended.
+fn steps<S, Y, M>(
+    solver: &mut M,
+    ode: &Counted<'_, S>,
+    x0: Y,
+    d: &mut Drive<'_, '_>,
+    stats: &mut SolverStats,
+) -> Result<(), Status>
+where
+    S: OdeSystem + ?Sized,
+    Y: State<f64> + AsRef<[f64]>,
+    for<'s> Counted<'s, S>: ODE<f64, Y>,
+    M: OrdinaryNumericalMethod<f64, Y> + Interpolation<f64, Y>,
+{
+    let (t0, t_end) = (d.t_out[0], d.t_end());
+    solver
+        .init(ode, t0, t_end, &x0)
+        .map_err(|e| failed(t0, format!("solver setup failed: {}", describe(&e))))?;
+    // the accepted state, copied: the crate's dense output needs the solver mutably
+    let (mut y, mut buf) = (x0.as_ref().to_vec(), x0.as_ref().to_vec());
+    // the end is reached when what is left is below a few ulps of t_end
+    let tiny = 4.0 * f64::EPSILON * t_end.abs().max(t_end - t0);
+    loop {
+        let t = solver.t();
+        d.check_step_count(stats.steps, t)?;
+        if t + solver.h() > t_end {
+            solver.set_h(t_end - t);
+        }
+        let h_try = solver.h();
+        let e = solver
+            .step(ode)
+            .map_err(|e| failed(t, format!("solver error at t = {t} s: {}", describe(&e))))?;
+        stats.jacobian_evals += e.jacobian;
+        stats.lu_factorizations += e.decompositions;
+        stats.newton_iterations += e.newton;
+        if matches!(solver.status(), DeStatus::RejectedStep) {
+            stats.error_test_failures += 1;
+            // a non-finite stage (e.g. the RHS failed) gives a NaN error estimate, and the
+            // crate's controller a NaN step: shrink by 4 and retry, as after a bad estimate
+            let h_new = solver.h().abs();
+            if h_new.is_nan() || h_new >= h_try.abs() {
+                solver.set_h(0.25 * h_try);
+            }
+            d.check_step_size(solver.h(), t)?;
+            continue;
+        }
+        let t_new = solver.t();
+        if let Some(i) = solver.y().as_ref().iter().position(|v| !v.is_finite()) {
+            // the crate accepts a step whose error estimate is NaN: undo it (restart from
+            // the last good state) and retry with a quarter of the step, like a rejection
+            let h_retry = 0.25 * h_try;
+            if h_retry.abs() < d.h_min {
+                return Err(failed(t, non_finite_state(i, t, t_new)));
+            }
+            let y_good = solver.y_prev().clone();
+            solver
+                .init(ode, t, t_end, &y_good)
+                .map_err(|e| failed(t, format!("solver restart failed: {}", describe(&e))))?;
+            solver.set_h(h_retry);
+            stats.error_test_failures += 1;
+            continue;
+        }
+        stats.steps += 1;
+        y.copy_from_slice(solver.y().as_ref());
+        d.accept(ode.system, t, t_new, &y)?;
+        let at_end = t_end - t_new <= tiny;
+        d.emit(t_new, at_end, &y, &mut buf, |ts, out| {
+            let x = solver.interpolate(ts).map_err(|e| describe(&e))?;
+            out.copy_from_slice(x.as_ref());
+            Ok(())
+        })?;
+        if at_end || d.all_emitted() {
+            return Ok(());
+        }
+        d.observe_step(stats.steps, t_new, 0)?;
+        d.check_step_size(solver.h(), t_new)?;
+    }
 }

@@ -30,6 +30,7 @@ mod cvode_context;
 #[cfg(feature = "cvode")]
 mod cvode_driver;
 mod diffsol_driver;
+mod drive;
 mod equations;
 mod erk_driver;
 mod method;

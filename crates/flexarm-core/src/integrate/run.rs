@@ -10,7 +10,8 @@ use differential_equations::methods::{Adaptive, ExplicitRungeKutta as DeErk, Ord
 use differential_equations::methods::{ImplicitRungeKutta, Radau};
 use differential_equations::tolerance::Tolerance;
 
-use super::diffsol_driver::{drive, Drive, OnStep, Sink};
+use super::diffsol_driver::drive;
+use super::drive::{Drive, OnStep, Sink};
 use super::equations::{Equations, M};
 use super::erk_driver::drive_de;
 use super::method::Method;
