@@ -3,7 +3,8 @@
 //! reference run. Prints, per run: wall time (median of `REPEATS` runs), steps, RHS and
 //! Jacobian evaluations, the largest joint-angle error (rad) and the largest tip-deflection
 //! error relative to the largest tip deflection of the reference.
-//! `cargo run --release -p flexarm-core --example fall_bench [-- METHOD...]`
+//! `cargo run --release -p flexarm-core --example fall_bench [-- METHOD...]` (METHOD a
+//! method's name or `auto`, whose wall time includes its probe; default: every method).
 use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
 use flexarm_core::integrate::Method;
@@ -13,17 +14,20 @@ const REPEATS: usize = 5;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let methods: Vec<Method> = if args.is_empty() {
-        Method::ALL.to_vec()
+    let methods: Vec<MethodChoice> = if args.is_empty() {
+        Method::ALL
+            .iter()
+            .map(|&m| MethodChoice::Fixed(m))
+            .collect()
     } else {
         args.iter().map(|a| a.parse().unwrap()).collect()
     };
     let (model, init) = fall_model().unwrap();
-    let run = |m: Method, rtol: f64, atol: f64| -> SimResult {
-        let opts = fall_options(MethodChoice::Fixed(m), rtol, atol);
+    let run = |m: MethodChoice, rtol: f64, atol: f64| -> SimResult {
+        let opts = fall_options(m, rtol, atol);
         simulate(&model, &Passive, &init, &opts).unwrap()
     };
-    let reference = run(Method::Tsit45, 1e-13, 1e-15);
+    let reference = run(MethodChoice::Fixed(Method::Tsit45), 1e-13, 1e-15);
     assert!(reference.status.is_complete());
     let w_scale = reference.samples.iter().fold(0.0_f64, |a, s| {
         a.max(s.w_tip[0].abs()).max(s.w_tip[1].abs())
@@ -53,8 +57,12 @@ fn main() {
                     e_w = e_w.max((s.w_tip[i] - s_ref.w_tip[i]).abs() / w_scale);
                 }
             }
+            let name = match m {
+                MethodChoice::Auto => format!("auto->{}", r.method),
+                MethodChoice::Fixed(m) => m.to_string(),
+            };
             println!(
-                "rtol {rtol:.0e} {m:9} wall {:8.2} ms  steps {:7} rhs {:8} jac {:6}  theta err {e_theta:.2e} rad  tip err {:.2e} %{}",
+                "rtol {rtol:.0e} {name:13} wall {:8.2} ms  steps {:7} rhs {:8} jac {:6}  theta err {e_theta:.2e} rad  tip err {:.2e} %{}",
                 walls[walls.len() / 2] * 1e3,
                 r.stats.steps,
                 r.stats.rhs_evals,
