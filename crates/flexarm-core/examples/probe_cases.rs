@@ -11,7 +11,7 @@ use std::time::Instant;
 use flexarm_core::benchmark::cases::cases;
 use flexarm_core::integrate::{integrate, Method, SolverOptions};
 use flexarm_core::sim::{
-    auto_method_probe, auto_probe_costs, ArmSystem, AUTO_CANDIDATES, AUTO_PROBE_STEPS,
+    auto_method_probe, auto_probe_costs, run_kernel, ArmSystem, AUTO_CANDIDATES, AUTO_PROBE_STEPS,
 };
 
 fn main() {
@@ -20,7 +20,9 @@ fn main() {
     let mut within = 0;
     let (mut old_sum, mut new_sum) = (0.0, 0.0);
     for c in cases(quick) {
-        let system = ArmSystem::new(&c.model.dynamics, c.controller.as_ref());
+        let system = ArmSystem::new(&c.model.dynamics, c.controller.as_ref())
+            .with_link1_torsion(c.model.link1_torsion.as_ref())
+            .with_kernel(run_kernel(&c.model));
         let x0: Vec<f64> = c.init.q.iter().chain(&c.init.qd).copied().collect();
         let costs = auto_probe_costs(c.model.dof());
         let span = [0.0, c.options.end_time];

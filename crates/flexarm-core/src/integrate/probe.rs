@@ -39,6 +39,10 @@ pub struct ProbeCosts {
     pub step_sdirk: f64,
     /// The same for the explicit methods.
     pub step_explicit: f64,
+    /// The same for `adams` (CVODE's own work per step: Nordsieck history, Newton solves);
+    /// used in builds with the `cvode` feature only. Its Jacobians and LU setups are
+    /// counted at `jacobian` and `lu`, as for `bdf`.
+    pub step_adams: f64,
 }
 
 /// What the probe measured for one candidate.
@@ -77,9 +81,8 @@ impl ProbeCosts {
             Method::Bdf => self.step_bdf,
             Method::Esdirk34 | Method::TrBdf2 | Method::Radau5 => self.step_sdirk,
             Method::Tsit45 | Method::Vern8 | Method::Vern9 => self.step_explicit,
-            // a multistep step with a Newton iteration, like diffsol's BDF
             #[cfg(feature = "cvode")]
-            Method::Adams => self.step_bdf,
+            Method::Adams => self.step_adams,
         };
         s.rhs_evals as f64
             + self.jacobian * s.jacobian_evals as f64

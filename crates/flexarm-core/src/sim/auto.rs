@@ -6,7 +6,8 @@
 //! observer, [`ProbeSink`]), so a probe run that completes is the run itself, and once one
 //! has completed no other candidate is probed (a run that is done costs nothing more; any
 //! other would). The first candidate ([`auto_candidates`]: `bdf`, cheap per step and the
-//! usual winner, or `esdirk34` above the stiffness index [`AUTO_STIFF_FIRST`]) runs from t0
+//! usual winner, or `adams` in builds with the `cvode` feature, or `esdirk34` above the
+//! stiffness index [`AUTO_STIFF_FIRST`], where only it and `bdf` race) runs from t0
 //! to [`AUTO_PROBE_STEPS`] accepted steps (the checkpoint, past the start-up of its
 //! step-size and order control) and stops at twice as many; the time between is the window,
 //! and its rate the simulated time per unit of work over it. A long run grows the window
@@ -16,7 +17,8 @@
 //! candidate's work over it, or its work at a time passes [`AUTO_STARTUP_ALLOWANCE`] times
 //! the best candidate's work at that time (at least [`AUTO_PACE_FLOOR`] of its work to the
 //! window's end) or its whole work. One with a clear lead over the window ([`AUTO_RUN_ON`])
-//! runs on to the end. The candidate with the highest rate is used; unless its probe
+//! runs on to the end. The candidate with the highest rate is used (the first unless another
+//! is ahead by more than [`AUTO_SWITCH_MARGIN`]); unless its probe
 //! completed, the run starts again from t0 (the probe is not continued), so `auto` costs the
 //! probe's work plus, then, the chosen method's own run.
 
@@ -59,7 +61,8 @@ pub fn stiffness_index(model: &ArmModel, q0: &[f64], rtol: f64) -> f64 {
 /// `rk` is probed first (a rigid arm: index 0). The benchmark set has none (18.6 and up).
 pub const AUTO_EXPLICIT_FIRST: f64 = 15.0;
 
-/// Above this [`stiffness_index`], `esdirk34` is probed first (it sets the window), `bdf` second.
+/// Above this [`stiffness_index`], `esdirk34` is probed first (it sets the window), `bdf`
+/// second, and no other ([`auto_candidates`]).
 /// The benchmark set has 19 to 186 where `bdf` wins and 445 to 1 407 where `esdirk34` does
 /// (`examples/probe_cases.rs` prints it); the geometric middle of the gap, rounded.
 pub const AUTO_STIFF_FIRST: f64 = 300.0;
@@ -70,17 +73,35 @@ pub const AUTO_STIFF_FIRST: f64 = 300.0;
 /// on to the end and is used.
 pub const AUTO_SHORT_RUN: f64 = 30.0;
 
-/// The order `auto` probes [`AUTO_CANDIDATES`] in for a run from `q0` at `rtol`: as listed,
-/// `esdirk34` first above [`AUTO_STIFF_FIRST`], `rk` first below [`AUTO_EXPLICIT_FIRST`].
-pub fn auto_candidates(model: &ArmModel, q0: &[f64], rtol: f64) -> [Method; 3] {
-    let [bdf, esdirk, rk] = AUTO_CANDIDATES;
+/// The candidates `auto` probes for a run from `q0` at `rtol`, in the order probed (the
+/// first sets the window), by the [`stiffness_index`]:
+///
+/// * above [`AUTO_STIFF_FIRST`]: `esdirk34`, `bdf`. An explicit step is held about 100 x
+///   below the accurate one there, and `adams`'s stability region is as small: on the
+///   benchmark set's three such runs `rk` costs 4 to 330 x and `adams` 1.5 to 100 x the
+///   counted work of `esdirk34`, yet over the probe's first steps (before the stiffness has
+///   built up) both can look ahead of it (the 3-mode move, `docs/integrators.md`).
+/// * below [`AUTO_EXPLICIT_FIRST`]: `rk`, then (`cvode` feature) `adams`, `bdf`, `esdirk34`.
+/// * between: (`cvode` feature) `adams`, then `bdf`, `esdirk34`, `rk`. `adams` is the
+///   fastest method on 10 of the benchmark set's 10 runs there, and cheap per step.
+pub fn auto_candidates(model: &ArmModel, q0: &[f64], rtol: f64) -> &'static [Method] {
+    use Method::{Bdf, Esdirk34, Tsit45};
     let index = stiffness_index(model, q0, rtol);
     if index > AUTO_STIFF_FIRST {
-        [esdirk, bdf, rk]
-    } else if index < AUTO_EXPLICIT_FIRST {
-        [rk, bdf, esdirk]
+        return &[Esdirk34, Bdf];
+    }
+    #[cfg(feature = "cvode")]
+    let (rigid, middle): (&[Method], &[Method]) = (
+        &[Tsit45, Method::Adams, Bdf, Esdirk34],
+        &[Method::Adams, Bdf, Esdirk34, Tsit45],
+    );
+    #[cfg(not(feature = "cvode"))]
+    let (rigid, middle): (&[Method], &[Method]) =
+        (&[Tsit45, Bdf, Esdirk34], &[Bdf, Esdirk34, Tsit45]);
+    if index < AUTO_EXPLICIT_FIRST {
+        rigid
     } else {
-        [bdf, esdirk, rk]
+        middle
     }
 }
 
@@ -96,33 +117,61 @@ pub const AUTO_PROBE_SHARE: f64 = 0.01;
 /// it is dropped (its start-up is not rated but costs).
 pub const AUTO_STARTUP_ALLOWANCE: f64 = 3.0;
 
-/// The methods `auto` probes, in the order they are probed (the first sets the window).
-pub const AUTO_CANDIDATES: [Method; 3] = [Method::Bdf, Method::Esdirk34, Method::Tsit45];
+/// How many methods `auto` may probe: 3, or 4 with the `cvode` feature (`adams`).
+pub const AUTO_CANDIDATE_COUNT: usize = if cfg!(feature = "cvode") { 4 } else { 3 };
+
+/// The methods `auto` may probe ([`auto_candidates`] picks and orders them per run): `bdf`,
+/// `esdirk34`, `rk`, and `adams` in builds with the `cvode` feature, so that `auto` can pick
+/// differently there.
+pub const AUTO_CANDIDATES: [Method; AUTO_CANDIDATE_COUNT] = [
+    Method::Bdf,
+    Method::Esdirk34,
+    Method::Tsit45,
+    #[cfg(feature = "cvode")]
+    Method::Adams,
+];
 
 /// The probe's work weights for a model with `n` coordinates (state dimension 2n), in
-/// right-hand-side evaluations.
+/// right-hand-side evaluations. Measured by `examples/probe_weights.rs` (one command, see
+/// docs/integrators.md; it prints these constants), on the 13 cases of the benchmark set
+/// with the compiled kernels, thread CPU time, median of 5, load average 7.5:
 ///
-/// * Jacobian: `13 + n / 2`. The exact state Jacobian (one dual pass of the inverse dynamics
-///   per state column, one factorization of M) measured 16.2 and 19.6 RHS for TFTFEL with 1
-///   and 3 modes per field (n = 6 and 14; criterion bench `dynamics`, one run).
-/// * LU of the 2n x 2n Newton matrix: `(2n)^3 / 15000` (about `(2n)^3 / 3` flops against
-///   about 5000 per RHS; 0.12 RHS at n = 6, matching the profile below).
-/// * Per accepted step, the integrator's own work (everything but the RHS and the Jacobian):
-///   0.27 RHS for diffsol's BDF, 0.84 for its ESDIRK34, 0.14 for the explicit methods. Measured
-///   with `perf` on the fall (`examples/fall_run.rs`, TFTFEL 1 mode per field, rtol 1e-6):
-///   the solver's share of the samples over the model's share, times the run's RHS count
-///   (Jacobians counted at their weight), per step. The LU solves of the Newton iterations
-///   are most of it for the implicit methods.
+/// * Jacobian: `5.3 + 1.19 n`. The state Jacobian timed directly on the run's states (400
+///   per case) over the RHS timed the same way: 9.8 to 15.0 RHS at n = 6 (the controlled
+///   moves at the top), 22.0 at n = 14; a line fitted by least squares.
+/// * LU setup of the 2n x 2n Newton matrix: `0.87 + (2n)^3 / 13500`: `I - h J` formed and
+///   LU-factorised (nalgebra), timed the same way: 0.84 to 1.14 RHS at n = 6, 2.49 at n = 14.
+/// * Per accepted step, the integrator's own work (everything but the RHS, the Jacobians and
+///   the LU setups: history update, Newton solves, error norms, dense output): 1.33 RHS for
+///   diffsol's BDF, 3.41 for its ESDIRK34 (used for the other implicit Runge-Kutta methods
+///   too), 0.91 for `rk` (used for the other explicit methods), 1.59 for CVODE's Adams. Each
+///   candidate's whole run timed; what is left after its RHS, Jacobians and LU setups at the
+///   weights above, per step, fitted by least squares over the cases (relative residuals).
+///   With these weights the counted work of every one of the 52 runs is within 1.13 x of its
+///   measured time in RHS units (the former weights, from a profile with the generic RHS
+///   2.5 x dearer: 1.66 x).
 pub fn auto_probe_costs(n: usize) -> ProbeCosts {
     let m = 2.0 * n as f64;
     ProbeCosts {
-        jacobian: 13.0 + 0.5 * n as f64,
-        lu: m * m * m / 15_000.0,
-        step_bdf: 0.27,
-        step_sdirk: 0.84,
-        step_explicit: 0.14,
+        jacobian: 5.3 + 1.19 * n as f64,
+        lu: 0.87 + m * m * m / 13_500.0,
+        step_bdf: 1.33,
+        step_sdirk: 3.41,
+        step_explicit: 0.91,
+        step_adams: 1.59,
     }
 }
+
+/// A later candidate is used instead of the first (the one that set the window) only when
+/// its rate is more than this factor above the first's: on a near tie the first, the one
+/// the order of [`auto_candidates`] expects to win, is kept, so that the pick does not flip
+/// with the uncertainty of the weights ([`auto_probe_costs`]; two runs of
+/// `examples/probe_weights.rs` minutes apart differ by 6 % on `bdf`'s step weight and 30 %
+/// on `rk`'s). On the benchmark set in the default build, `rk` leads `bdf` over the window
+/// by 1.3 to 4.9 % on three runs where the two cost within 1.04 x of each other over the
+/// whole run (`bdf` kept), and by 6.8 and 9.7 % on two where `rk` costs 0.81 and 1.09 x
+/// `bdf` (`rk` used).
+pub const AUTO_SWITCH_MARGIN: f64 = 1.05;
 
 /// A later candidate is dropped when its work at a time passes [`AUTO_STARTUP_ALLOWANCE`]
 /// times the best candidate's work at that time, or that times this share of the best
@@ -181,7 +230,7 @@ pub fn auto_probe_into<C: Controller + ?Sized>(
     let x0: Vec<f64> = init.q.iter().chain(&init.qd).copied().collect();
     let costs = auto_probe_costs(model.dof());
     let mut results: Vec<ProbeResult> = Vec::with_capacity(AUTO_CANDIDATES.len());
-    for m in auto_candidates(model, &init.q, solver.rtol) {
+    for &m in auto_candidates(model, &init.q, solver.rtol) {
         // a probe that completed the run is the run: any other costs more than nothing
         if results.iter().any(|r| r.run_stats.is_some()) {
             results.push(ProbeResult::skipped(m));
@@ -261,7 +310,14 @@ pub fn auto_method_probe_into<C: Controller + ?Sized>(
     } else if results.iter().all(|r| r.rate.is_none()) {
         auto_method(model, &init.q, solver.rtol)
     } else {
-        fastest(&results, Method::Esdirk34)
+        let best = fastest(&results, Method::Esdirk34);
+        let rate = |m: Method| results.iter().find(|r| r.method == m).and_then(|r| r.rate);
+        match (results.first(), rate(best)) {
+            (Some(first), Some(b)) if first.rate.is_some_and(|f| b <= AUTO_SWITCH_MARGIN * f) => {
+                first.method
+            }
+            _ => best,
+        }
     };
     (method, start.elapsed().as_secs_f64(), results)
 }

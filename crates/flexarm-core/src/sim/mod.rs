@@ -15,8 +15,8 @@ pub use arm_system::{run_kernel, ArmSystem};
 pub use auto::{
     auto_candidates, auto_method, auto_method_probe, auto_method_probe_into, auto_probe,
     auto_probe_costs, auto_probe_into, stiffness_index, ProbeSink, AUTO_CANDIDATES,
-    AUTO_EXPLICIT_FIRST, AUTO_PACE_FLOOR, AUTO_PROBE_SHARE, AUTO_PROBE_STEPS, AUTO_RUN_ON,
-    AUTO_SHORT_RUN, AUTO_STARTUP_ALLOWANCE, AUTO_STIFF_FIRST,
+    AUTO_CANDIDATE_COUNT, AUTO_EXPLICIT_FIRST, AUTO_PACE_FLOOR, AUTO_PROBE_SHARE, AUTO_PROBE_STEPS,
+    AUTO_RUN_ON, AUTO_SHORT_RUN, AUTO_STARTUP_ALLOWANCE, AUTO_STIFF_FIRST, AUTO_SWITCH_MARGIN,
 };
 pub use initial::{initial_state, static_configuration, InitialError, InitialFlex, InitialState};
 pub use sample::{Sample, SampleColumn, N_COLUMNS};

@@ -361,7 +361,7 @@ pub const KEYS: &[Key] = &[
     },
     Key {
         path: "simulation.method",
-        doc: "auto, bdf, esdirk34, trbdf2, radau5 (stiff) or rk, vern8, vern9 (explicit); auto races bdf, esdirk34 and rk on the run itself (a race run that reaches the end is the run) and keeps the cheapest",
+        doc: "auto, bdf, esdirk34, trbdf2, radau5 (stiff) or rk, vern8, vern9 (explicit); auto races bdf, esdirk34 and rk (and adams in builds with CVODE, so auto can pick differently there; only esdirk34 and bdf on stiff runs) on the run itself (a race run that reaches the end is the run) and keeps the cheapest",
     },
     Key {
         path: "simulation.rtol",

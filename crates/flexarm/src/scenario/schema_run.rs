@@ -103,7 +103,8 @@ pub struct SimulationSection {
     /// `simulation.output_dt`: output sample interval (s, > 0, <= end_time). Default 0.002.
     pub output_dt: f64,
     /// `simulation.method`: auto, bdf, esdirk34, trbdf2, radau5 (stiff) or rk, vern8, vern9
-    /// (explicit); auto races bdf, esdirk34 and rk on the run itself
+    /// (explicit); auto races bdf, esdirk34 and rk (and adams in builds with CVODE, so auto
+    /// can pick differently there; only esdirk34 and bdf on stiff runs) on the run itself
     /// (a race run that reaches the end is the run) and keeps the cheapest.
     /// Default `auto`.
     pub method: String,

@@ -25,6 +25,7 @@ fn costs() -> ProbeCosts {
         step_bdf: 0.27,
         step_sdirk: 0.84,
         step_explicit: 0.14,
+        step_adams: 1.0,
     }
 }
 
