@@ -168,9 +168,8 @@ pub fn auto_probe_costs(n: usize) -> ProbeCosts {
 /// with the uncertainty of the weights ([`auto_probe_costs`]; two runs of
 /// `examples/probe_weights.rs` minutes apart differ by 6 % on `bdf`'s step weight and 30 %
 /// on `rk`'s). On the benchmark set in the default build, `rk` leads `bdf` over the window
-/// by 1.3 to 4.9 % on three runs where the two cost within 1.04 x of each other over the
-/// whole run (`bdf` kept), and by 6.8 and 9.7 % on two where `rk` costs 0.81 and 1.09 x
-/// `bdf` (`rk` used).
+/// by 1.3 to 4.9 % on three runs, where it costs 0.96 to 1.09 x `bdf` over the whole run
+/// (`bdf` kept), and by 6.8 and 9.7 % on two, where it costs 0.81 and 0.97 x (`rk` used).
 pub const AUTO_SWITCH_MARGIN: f64 = 1.05;
 
 /// A later candidate is dropped when its work at a time passes [`AUTO_STARTUP_ALLOWANCE`]
