@@ -8,7 +8,9 @@
 //! reference (`rk`, rtol 1e-10). Work is counted with the probe's own weights
 //! (`sim::auto_probe_costs`: RHS + Jacobians + LU factorizations + per-step work, in RHS
 //! evaluations), so the test is deterministic; `docs/integrators.md` has the wall times of
-//! the full set.
+//! the full set. The candidates are those of the build (`sim::AUTO_CANDIDATES`): with a CVODE
+//! feature `adams` too, which is the cheapest on three of the four runs (half `bdf`'s work on
+//! the fall), so the bound holds there only if `auto` races it.
 
 use flexarm_core::benchmark::cases::cases;
 use flexarm_core::integrate::{Method, SolverOptions};
