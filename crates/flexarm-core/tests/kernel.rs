@@ -108,6 +108,7 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
         let mut wg = d.workspace();
         let (mut ac, mut ag) = (vec![0.0; n], vec![0.0; n]);
         let (mut jc, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
+        let mut fused = 0;
         for s in 0..20 {
             let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
             let tau = [5.0 * rng.next(), 3.0 * rng.next()];
@@ -122,6 +123,19 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
             let tg = d
                 .forward_driven(&q, &qd, tau, accel, &mut wg, &mut ag)
                 .unwrap();
+            // The free two-link arm takes the fused compiled route, the others the terms'.
+            let free = accel == [None; 2] && !d.joint2_locked();
+            assert_eq!(wc.is_fused(), free, "{name}");
+            fused += usize::from(free);
+            assert!(!wg.is_fused());
+            // The factor of the forward call, through `solve_mass`.
+            let (mut vc, mut vg) = (rng.vec(n, 1.0, 1.0), vec![0.0; n]);
+            vg.copy_from_slice(&vc);
+            d.solve_mass(&mut wc, &mut vc);
+            d.solve_mass(&mut wg, &mut vg);
+            assert_same(&format!("{name} M^-1 v"), &vc, &vg);
+            d.terms_into(&q, &qd, &mut wc);
+            d.terms_into(&q, &qd, &mut wg);
             assert_same(
                 &format!("{name} M"),
                 wc.terms.mass.as_slice(),
@@ -142,7 +156,16 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
             d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg)
                 .unwrap();
             assert_same(&format!("{name} Jacobian"), jc.as_slice(), jg.as_slice());
+            assert_eq!(wc.is_fused(), free);
+            // And `solve_mass` after the Jacobian (the closed loop's torque derivatives).
+            let (mut vc, mut vg) = (rng.vec(n, 1.0, 1.0), vec![0.0; n]);
+            vg.copy_from_slice(&vc);
+            d.solve_mass(&mut wc, &mut vc);
+            d.solve_mass(&mut wg, &mut vg);
+            assert_same(&format!("{name} M^-1 v after the Jacobian"), &vc, &vg);
         }
+        let one_link = d.joint2_locked();
+        assert_eq!(fused, if one_link { 0 } else { 15 }, "{name}: fused calls");
     }
 }
 

@@ -35,7 +35,10 @@ impl Dynamics {
         if self.joint2_locked() {
             accel[1] = Some(0.0);
         }
-        self.terms_in(q, qd, ws);
+        let free = accel.iter().all(Option::is_none);
+        if self.forward_compiled(q, qd, tau, free, ws, qdd) {
+            return Ok(tau);
+        }
         ws.terms.bias_into(&mut ws.rhs);
         ws.rhs.neg_mut();
         let n = self.dof();

@@ -34,15 +34,20 @@ pub struct Dynamics {
 /// Scratch space for [`Dynamics`] evaluations (allocated once).
 #[derive(Clone, Debug)]
 pub struct Workspace {
-    /// Terms at the last evaluation (f64).
+    /// Terms at the last evaluation (f64) by the generic code, [`Dynamics::terms_into`] or a
+    /// forward call with a joint driven or locked (see [`is_fused`](Self::is_fused)).
     pub terms: Terms<f64>,
     dual: Terms<Dual64>,
     q_dual: Vec<Dual64>,
     qd_dual: Vec<Dual64>,
     qdd_dual: Vec<Dual64>,
     r_dual: Vec<Dual64>,
-    chol: Option<Cholesky<f64, Dyn>>,
+    pub(super) chol: Option<Cholesky<f64, Dyn>>,
     spare: DMatrix<f64>,
+    /// Whether the last forward call was the compiled one of the free arm (`model::kernel`).
+    pub(super) fused: bool,
+    /// Whether the factor of that call is still in `ky` rather than in `chol`.
+    pub(super) factor_pending: bool,
     pub(super) rhs: DVector<f64>,
     /// Joints whose acceleration was given at the last forward evaluation.
     pub(super) locked: [bool; 2],
@@ -62,15 +67,43 @@ pub(super) struct Attached {
     pub(super) owner: usize,
 }
 
+/// What `Dynamics::derivatives_in` (`model::kernel`) left in `ws.ky`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Derivatives {
+    /// Nothing: no kernel, the dual-number passes serve.
+    Generic,
+    /// `dr_r/dx_c` at `c * n + r`.
+    Raw,
+    /// Also the acceleration rows of the state Jacobian, `d qddot_r/dx_c` at the offset
+    /// plus `c * n + r`.
+    Solved(usize),
+}
+
 /// Length of the kernel input and output buffers of a model with `n` coordinates.
 fn buffer_lengths(n: usize) -> (usize, usize) {
-    (3 * n, (n * (n + 1) / 2 + 4 * n).max(2 * n * n))
+    let tri = n * (n + 1) / 2;
+    (3 * n + tri, (2 * tri + 5 * n).max(4 * n * n))
 }
 
 impl Workspace {
     /// Whether a compiled kernel is attached (used with the model it was attached for).
     pub fn is_compiled(&self) -> bool {
         self.kernel.is_some()
+    }
+
+    /// Whether the last forward call was the compiled one of the free arm (no joint driven
+    /// or locked), which leaves [`terms`](Self::terms) as they were
+    /// ([`Dynamics::terms_into`] fills them).
+    pub fn is_fused(&self) -> bool {
+        self.fused
+    }
+
+    /// The n x n storage of the factor (the previous one's, no allocation).
+    pub(super) fn factor_storage(&mut self) -> DMatrix<f64> {
+        match self.chol.take() {
+            Some(ch) => ch.unpack_dirty(),
+            None => std::mem::replace(&mut self.spare, DMatrix::zeros(0, 0)),
+        }
     }
 }
 
@@ -131,6 +164,8 @@ impl Dynamics {
             r_dual: vec![Dual64::from(0.0); n],
             chol: None,
             spare: DMatrix::zeros(n, n),
+            fused: false,
+            factor_pending: false,
             rhs: DVector::zeros(n),
             locked: [false; 2],
             kernel: None,
@@ -181,10 +216,8 @@ impl Dynamics {
     /// The rows and columns of the joints in `ws.locked` are replaced by those of the
     /// identity, so that the factor solves the partition `M_ee x_e = v_e`, `x_j = v_j`.
     pub(super) fn factorize(&self, ws: &mut Workspace) -> Result<(), DynamicsError> {
-        let mut m = match ws.chol.take() {
-            Some(ch) => ch.unpack_dirty(),
-            None => std::mem::replace(&mut ws.spare, DMatrix::zeros(0, 0)),
-        };
+        ws.factor_pending = false;
+        let mut m = ws.factor_storage();
         m.copy_from(&ws.terms.mass);
         for j in 0..2 {
             if ws.locked[j] {
@@ -289,8 +322,16 @@ impl Dynamics {
         // dr/dx column by column: from the compiled derivatives when a kernel is attached,
         // otherwise one dual pass of the inverse dynamics per column.
         let compiled = self.derivatives_in(q, qd, &qdd, ws);
+        if let Derivatives::Solved(at) = compiled {
+            for dir in 0..2 * n {
+                for r in 0..n {
+                    jac[(n + r, dir)] = ws.ky[at + dir * n + r];
+                }
+            }
+            return Ok(());
+        }
         for dir in 0..2 * n {
-            if compiled {
+            if compiled == Derivatives::Raw {
                 for r in 0..n {
                     ws.rhs[r] = -ws.ky[dir * n + r];
                 }
@@ -401,6 +442,7 @@ fn lock_rows(ws: &mut Workspace) {
 
 /// Solves `M x = ws.rhs` in place with the current factor.
 pub(super) fn solve(ws: &mut Workspace) {
+    ws.take_factor();
     if let Some(ch) = &ws.chol {
         ch.solve_mut(&mut ws.rhs);
     }

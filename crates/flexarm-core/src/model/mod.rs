@@ -1,5 +1,6 @@
 //! The general elastic two-link arm: kinematics, energies, equations of motion.
 pub mod arm;
+pub mod cholesky;
 pub mod driven;
 pub mod dynamics;
 pub mod foreshortening;
