@@ -80,6 +80,17 @@ fn only_what_the_outputs_need_is_kept() {
     assert_eq!(t.counts().functions, 0);
 }
 
+/// The bits of `x`, every NaN as one value: Rust leaves the sign and payload of a NaN
+/// result unspecified (`ln(-0.42)` folded by the optimizer and computed by libm differ in
+/// sign), and nothing reads them.
+fn nan_free(x: f64) -> u64 {
+    if x.is_nan() {
+        f64::NAN.to_bits()
+    } else {
+        x.to_bits()
+    }
+}
+
 #[test]
 fn every_function_gives_the_bits_of_f64_interpreted_and_compiled() {
     let at = [0.37, 0.81];
@@ -92,10 +103,10 @@ fn every_function_gives_the_bits_of_f64_interpreted_and_compiled() {
                 let mut got = [0.0];
                 code.call(&[x, 0.0], &mut got);
                 let interp = t.eval(&[x, 0.0])[0];
-                assert_eq!(interp.to_bits(), want.to_bits(), "{u:?} at {x}");
+                assert_eq!(nan_free(interp), nan_free(want), "{u:?} at {x}");
                 assert_eq!(
-                    got[0].to_bits(),
-                    want.to_bits(),
+                    nan_free(got[0]),
+                    nan_free(want),
                     "{u:?} {allocation:?} at {x}"
                 );
             }

@@ -92,8 +92,8 @@ impl Workspace {
     }
 
     /// Whether the last forward call was the compiled one of the free arm (no joint driven
-    /// or locked), which leaves [`terms`](Self::terms) as they were
-    /// ([`Dynamics::terms_into`] fills them).
+    /// or locked; false again after [`Dynamics::terms_into`]), which leaves
+    /// [`terms`](Self::terms) as they were ([`Dynamics::terms_into`] fills them).
     pub fn is_fused(&self) -> bool {
         self.fused
     }

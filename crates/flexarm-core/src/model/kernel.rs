@@ -278,11 +278,10 @@ impl Dynamics {
     /// M and the parts of h at (q, qdot) into `ws.terms`: compiled when a kernel is attached
     /// (a forward call of the free arm with a kernel does not unpack them).
     pub fn terms_into(&self, q: &[f64], qd: &[f64], ws: &mut Workspace) {
+        // The factor of the last forward call stays for `solve_mass`.
         ws.take_factor();
-        let fused = ws.fused;
         let mut unused = [0.0; MAX_DOF];
         self.forward_compiled(q, qd, [0.0; 2], false, ws, &mut unused);
-        ws.fused = fused;
     }
 
     /// The forward dynamics at (q, qdot, tau) from the compiled code into `qdd`, and true,
