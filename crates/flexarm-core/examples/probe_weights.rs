@@ -289,9 +289,8 @@ fn main() {
     println!("        step_bdf: {:.2},", step(Method::Bdf));
     println!("        step_sdirk: {:.2},", step(Method::Esdirk34));
     println!("        step_explicit: {:.2},", step(Method::Tsit45));
-    let adams = AUTO_CANDIDATES
-        .iter()
-        .find(|m| m.is_cvode())
-        .map_or(f64::NAN, |&m| step(m));
-    println!("        step_adams: {adams:.2}, // NaN: not measured (no cvode feature)");
+    match AUTO_CANDIDATES.iter().find(|m| m.is_cvode()) {
+        Some(&m) => println!("        step_adams: {:.2},", step(m)),
+        None => println!("        // step_adams: not measured (a build without CVODE)"),
+    }
 }

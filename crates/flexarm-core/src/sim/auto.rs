@@ -134,31 +134,34 @@ pub const AUTO_CANDIDATES: [Method; AUTO_CANDIDATE_COUNT] = [
 /// The probe's work weights for a model with `n` coordinates (state dimension 2n), in
 /// right-hand-side evaluations. Measured by `examples/probe_weights.rs` (one command, see
 /// docs/integrators.md; it prints these constants), on the 13 cases of the benchmark set
-/// with the compiled kernels, thread CPU time, median of 5, load average 7.5:
+/// with the compiled kernels (the fused forward function, the Jacobian solved in its tape),
+/// thread CPU time, median of 5; the mean of two runs at load average 1.4 to 2.5:
 ///
-/// * Jacobian: `5.3 + 1.19 n`. The state Jacobian timed directly on the run's states (400
-///   per case) over the RHS timed the same way: 9.8 to 15.0 RHS at n = 6 (the controlled
-///   moves at the top), 22.0 at n = 14; a line fitted by least squares.
-/// * LU setup of the 2n x 2n Newton matrix: `0.87 + (2n)^3 / 13500`: `I - h J` formed and
-///   LU-factorised (nalgebra), timed the same way: 0.84 to 1.14 RHS at n = 6, 2.49 at n = 14.
+/// * Jacobian: `11.6 + 0.52 n`. The state Jacobian timed directly on the run's states (400
+///   per case) over the RHS timed the same way: 13.4 to 17.3 RHS at n = 6 on the moves (the
+///   controlled ones at the top), 18.4 at n = 14; a line fitted by least squares.
+/// * LU setup of the 2n x 2n Newton matrix: `1.33 + (2n)^3 / 20400`: `I - h J` formed and
+///   LU-factorised (nalgebra), timed the same way: 1.2 to 1.5 RHS at n = 6 on the moves, 2.35 at n = 14.
 /// * Per accepted step, the integrator's own work (everything but the RHS, the Jacobians and
-///   the LU setups: history update, Newton solves, error norms, dense output): 1.33 RHS for
-///   diffsol's BDF, 3.41 for its ESDIRK34 (used for the other implicit Runge-Kutta methods
-///   too), 0.91 for `rk` (used for the other explicit methods), 1.59 for CVODE's Adams. Each
+///   the LU setups: history update, Newton solves, error norms, dense output): 1.63 RHS for
+///   diffsol's BDF, 4.07 for its ESDIRK34 (used for the other implicit Runge-Kutta methods
+///   too), 0.76 for `rk` (used for the other explicit methods), 1.92 for CVODE's Adams. Each
 ///   candidate's whole run timed; what is left after its RHS, Jacobians and LU setups at the
 ///   weights above, per step, fitted by least squares over the cases (relative residuals).
-///   With these weights the counted work of every one of the 52 runs is within 1.13 x of its
-///   measured time in RHS units (the former weights, from a profile with the generic RHS
-///   2.5 x dearer: 1.66 x).
+///   With the weights of each run the counted work of every one of the 52 runs is within
+///   1.29 x and 1.40 x of its measured time in RHS units (the weights measured before the
+///   forward function was fused: 1.45 x and 1.59 x). The RHS is cheaper than when those were
+///   measured (0.38 to 0.43 us at n = 6 against 0.48 to 0.56), so in its units a Jacobian and
+///   a step are dearer.
 pub fn auto_probe_costs(n: usize) -> ProbeCosts {
     let m = 2.0 * n as f64;
     ProbeCosts {
-        jacobian: 5.3 + 1.19 * n as f64,
-        lu: 0.87 + m * m * m / 13_500.0,
-        step_bdf: 1.33,
-        step_sdirk: 3.41,
-        step_explicit: 0.91,
-        step_adams: 1.59,
+        jacobian: 11.6 + 0.52 * n as f64,
+        lu: 1.33 + m * m * m / 20_400.0,
+        step_bdf: 1.63,
+        step_sdirk: 4.07,
+        step_explicit: 0.76,
+        step_adams: 1.92,
     }
 }
 
