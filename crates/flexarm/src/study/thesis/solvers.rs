@@ -100,7 +100,7 @@ pub fn section(w: &mut Writer) -> Result<(), CliError> {
     w.md.para(&format!(
         "The eccentric payloads of section 3 for the move and {} s after it, rtol 1e-6, atol \
          1e-8, by each of flexarm's integrators (docs/integrators.md): esdirk34 (L-stable \
-         ESDIRK, what `auto` picks here), bdf (variable-order BDF, Gear's method as the thesis \
+         ESDIRK), bdf (variable-order BDF, Gear's method as the thesis \
          used it), trbdf2 and rk (explicit Tsitouras 5(4)). The last two columns are the \
          largest differences from esdirk34 in the joint angles and in link 2's tip \
          deflection: the methods agree to {} mrad. Wall times are in the timing section.",
@@ -123,14 +123,16 @@ pub fn section(w: &mut Writer) -> Result<(), CliError> {
         &rows,
     );
     let m0 = plan.masses[0];
-    let steps = |arm| -> Result<usize, CliError> {
-        Ok(w.res.get(&case(plan, arm, m0))?.summary.stats.steps)
+    // The runs of section 3 use `auto`: name the method it picked with its step count.
+    let steps = |arm| -> Result<String, CliError> {
+        let s = &w.res.get(&case(plan, arm, m0))?.summary;
+        Ok(format!("{} steps ({})", s.stats.steps, s.solver.method))
     };
     let (ecc, cen) = (steps(Arm::Eccentric)?, steps(Arm::Centred)?);
     let why = format!(
         "the eccentric payload excites the arm's fast elastic modes (up to 1407 rad/s with \
          the joints locked, `flexarm modes`) above the tolerance, and they ring undamped for \
-         the whole record: esdirk34 takes {ecc} steps for the {m0} kg eccentric run against \
+         the whole record: `auto` takes {ecc} for the {m0} kg eccentric run against \
          {cen} centred. Every method must then follow them, and an implicit step costs more \
          than an explicit one. The stiff methods win where the fast modes are stiffer or \
          damped (stiffness study, docs/integrators.md)"
