@@ -82,8 +82,10 @@ pub const AUTO_SHORT_RUN: f64 = 30.0;
 ///   counted work of `esdirk34`, yet over the probe's first steps (before the stiffness has
 ///   built up) both can look ahead of it (the 3-mode move, `docs/integrators.md`).
 /// * below [`AUTO_EXPLICIT_FIRST`]: `rk`, then (`cvode` feature) `adams`, `bdf`, `esdirk34`.
-/// * between: (`cvode` feature) `adams`, then `bdf`, `esdirk34`, `rk`. `adams` is the
-///   fastest method on 10 of the benchmark set's 10 runs there, and cheap per step.
+/// * between: (`cvode` feature) `adams`, then `bdf`, `esdirk34`, `rk`. `adams` was the
+///   fastest method on the benchmark set's 10 runs there before the forward function was
+///   fused; with it `rk` is faster on three short ones (open-loop torques, the centred move,
+///   the x1 stiffness move: docs/integrators.md), which the weights do not yet see.
 pub fn auto_candidates(model: &ArmModel, q0: &[f64], rtol: f64) -> &'static [Method] {
     use Method::{Bdf, Esdirk34, Tsit45};
     let index = stiffness_index(model, q0, rtol);
