@@ -8,7 +8,7 @@
 use flexarm_core::benchmark::fall::{fall_model, fall_options};
 use flexarm_core::control::Passive;
 use flexarm_core::integrate::Method;
-use flexarm_core::sim::{simulate, MethodChoice, SimResult};
+use flexarm_core::sim::{run_kernel, simulate, MethodChoice, SimResult};
 
 const REPEATS: usize = 5;
 
@@ -23,6 +23,12 @@ fn main() {
         args.iter().map(|a| a.parse().unwrap()).collect()
     };
     let (model, init) = fall_model().unwrap();
+    // The times are those of the compiled kernel, derivatives included, as the compiled
+    // peer's exclude its code generation: a single run compiles the derivatives only after
+    // the Jacobians that pay for them (`model::kernel`).
+    if let Some(k) = run_kernel(&model) {
+        k.compile_derivatives().expect("the derivatives compile");
+    }
     let run = |m: MethodChoice, rtol: f64, atol: f64| -> SimResult {
         let opts = fall_options(m, rtol, atol);
         simulate(&model, &Passive, &init, &opts).unwrap()

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use flexarm_core::benchmark::cases::{cases, Case};
 use flexarm_core::integrate::{Method, SolverOptions};
-use flexarm_core::sim::{simulate, MethodChoice, SimOptions, SimResult};
+use flexarm_core::sim::{run_kernel, simulate, MethodChoice, SimOptions, SimResult};
 
 const BEGIN: &str = "<!-- integrator-table:begin -->";
 const END: &str = "<!-- integrator-table:end -->";
@@ -81,6 +81,11 @@ fn main() {
     .unwrap();
     let mut summary = String::new();
     for c in cases(quick) {
+        // Every run times the compiled kernel, derivatives included, as in a long run or a
+        // study (a single run compiles them only after the Jacobians that pay for them).
+        if let Some(k) = run_kernel(&c.model) {
+            k.compile_derivatives().expect("the derivatives compile");
+        }
         let (reference, ref_name) = reference(&c);
         let mut rows = Vec::new();
         let choices: Vec<MethodChoice> = Method::ALL

@@ -84,9 +84,15 @@ struct Unit {
 }
 
 fn unit_times(c: &Case, k: usize) -> Unit {
+    // The weights are those of the compiled derivatives, which a run with many Jacobians
+    // compiles (`model::kernel`); the later whole runs of this process share them.
+    let kernel = run_kernel(&c.model);
+    if let Some(k) = &kernel {
+        k.compile_derivatives().expect("the derivatives compile");
+    }
     let system = ArmSystem::new(&c.model.dynamics, c.controller.as_ref())
         .with_link1_torsion(c.model.link1_torsion.as_ref())
-        .with_kernel(run_kernel(&c.model));
+        .with_kernel(kernel);
     let x0: Vec<f64> = c.init.q.iter().chain(&c.init.qd).copied().collect();
     let t_out = c.options.output_times();
     c.controller.reset();

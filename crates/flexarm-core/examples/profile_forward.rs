@@ -27,6 +27,7 @@ fn main() {
     let mut ws = m.dynamics.workspace();
     if arg(4, "generic") == "compiled" {
         let k = std::sync::Arc::new(Kernel::new(&m.dynamics).expect("kernel"));
+        k.compile_derivatives().expect("derivatives");
         m.dynamics.attach_kernel(&mut ws, k).expect("same model");
     }
     let mut qdd = vec![0.0; n];

@@ -80,10 +80,12 @@ fn assert_same(what: &str, a: &[f64], b: &[f64]) {
     }
 }
 
+/// A workspace with the kernel of `d` attached, its derivatives compiled.
 fn compiled_workspace(d: &Dynamics) -> Workspace {
     let mut ws = d.workspace();
-    d.attach_kernel(&mut ws, Arc::new(Kernel::new(d).unwrap()))
-        .unwrap();
+    let kernel = Kernel::new(d).unwrap();
+    kernel.compile_derivatives().unwrap();
+    d.attach_kernel(&mut ws, Arc::new(kernel)).unwrap();
     assert!(ws.is_compiled());
     ws
 }
@@ -95,13 +97,23 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
         let d = &m.dynamics;
         let n = m.dof();
         let kernel = Kernel::new(d).unwrap();
+        assert_eq!(
+            kernel.info().derivatives,
+            None,
+            "{name}: derivatives compiled eagerly"
+        );
+        kernel.compile_derivatives().unwrap();
         let info = kernel.info();
+        let derivatives = info.derivatives.expect("compiled derivatives");
         println!(
-            "{name}: n = {n}, tape nodes: terms {}, derivatives {}; trace {:.1} ms, compile {:.1} ms",
-            info.terms_nodes,
-            info.derivatives_nodes,
-            1e3 * info.trace_s,
-            1e3 * info.compile_s
+            "{name}: n = {n}, tape nodes: terms {}, derivatives {}; trace {:.1} + {:.1} ms, \
+             compile {:.1} + {:.1} ms",
+            info.terms.nodes,
+            derivatives.nodes,
+            1e3 * info.terms.trace_s,
+            1e3 * derivatives.trace_s,
+            1e3 * info.terms.compile_s,
+            1e3 * derivatives.compile_s
         );
         let mut wc = d.workspace();
         d.attach_kernel(&mut wc, Arc::new(kernel)).unwrap();
@@ -229,6 +241,7 @@ fn the_compiled_right_hand_side_and_jacobian_do_not_allocate() {
     let m = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
     let n = m.dof();
     let kernel = Arc::new(Kernel::new(&m.dynamics).unwrap());
+    kernel.compile_derivatives().unwrap();
     let system = ArmSystem::new(&m.dynamics, &Passive).with_kernel(Some(kernel));
     assert!(system.is_compiled());
     let x: Vec<f64> = (0..2 * n).map(|i| 0.3 + 1e-4 * i as f64).collect();
@@ -246,4 +259,42 @@ fn the_compiled_right_hand_side_and_jacobian_do_not_allocate() {
     let jacobian = count(&mut || system.jacobian(0.4, &x, &mut jac));
     assert_eq!((rhs, jacobian), (0, 0), "allocations in 10 calls");
     let _ = compiled_workspace(&m.dynamics);
+}
+
+#[test]
+fn the_derivatives_compile_after_the_generic_jacobians_that_pay_for_them_with_the_same_bits() {
+    use flexarm_core::model::kernel::JACOBIANS_BEFORE_COMPILE;
+    let m = fall_model().unwrap().0;
+    let d = &m.dynamics;
+    let n = m.dof();
+    let kernel = Arc::new(Kernel::new(d).unwrap());
+    // Two workspaces share the kernel and its count.
+    let (mut wa, mut wb, mut wg) = (d.workspace(), d.workspace(), d.workspace());
+    d.attach_kernel(&mut wa, kernel.clone()).unwrap();
+    d.attach_kernel(&mut wb, kernel.clone()).unwrap();
+    let mut rng = Rng(11);
+    let (mut ja, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
+    let mut qdd = vec![0.0; n];
+    for call in 1..=JACOBIANS_BEFORE_COMPILE + 3 {
+        let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
+        let tau = [5.0 * rng.next(), 3.0 * rng.next()];
+        let ws = if call % 2 == 0 { &mut wa } else { &mut wb };
+        d.state_jacobian(&q, &qd, tau, ws, &mut ja).unwrap();
+        // The fused forward call stays in use, and its factor serves after the Jacobian.
+        assert!(ws.is_fused());
+        d.state_jacobian(&q, &qd, tau, &mut wg, &mut jg).unwrap();
+        assert_same(&format!("Jacobian {call}"), ja.as_slice(), jg.as_slice());
+        let compiled = kernel.info().derivatives.is_some();
+        assert_eq!(
+            compiled,
+            call >= JACOBIANS_BEFORE_COMPILE,
+            "after {call} Jacobians"
+        );
+        let (mut va, mut vg) = (rng.vec(n, 1.0, 1.0), vec![0.0; n]);
+        vg.copy_from_slice(&va);
+        d.solve_mass(ws, &mut va);
+        d.solve_mass(&mut wg, &mut vg);
+        assert_same(&format!("M^-1 v after Jacobian {call}"), &va, &vg);
+        d.forward(&q, &qd, tau, ws, &mut qdd).unwrap();
+    }
 }

@@ -5,13 +5,11 @@
 //! allocates.
 
 use std::fmt;
-use std::sync::Arc;
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 use num_dual::Dual64;
 
-use crate::codegen::Compiled;
-
+use super::attached::{buffer_lengths, Attached, Derivatives};
 use super::inertia::{ElasticData, MassData};
 use super::inverse_dynamics::inverse_dynamics_at;
 use super::kinematics::Geometry;
@@ -56,33 +54,6 @@ pub struct Workspace {
     /// Input and output buffers of the kernel.
     pub(super) kx: Vec<f64>,
     pub(super) ky: Vec<f64>,
-}
-
-/// The compiled functions of a kernel attached to a workspace ([`Dynamics::attach_kernel`]),
-/// with the address of the model they were attached for.
-#[derive(Clone, Debug)]
-pub(super) struct Attached {
-    pub(super) terms: Arc<Compiled>,
-    pub(super) derivatives: Arc<Compiled>,
-    pub(super) owner: usize,
-}
-
-/// What `Dynamics::derivatives_in` (`model::kernel`) left in `ws.ky`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Derivatives {
-    /// Nothing: no kernel, the dual-number passes serve.
-    Generic,
-    /// `dr_r/dx_c` at `c * n + r`.
-    Raw,
-    /// Also the acceleration rows of the state Jacobian, `d qddot_r/dx_c` at the offset
-    /// plus `c * n + r`.
-    Solved(usize),
-}
-
-/// Length of the kernel input and output buffers of a model with `n` coordinates.
-fn buffer_lengths(n: usize) -> (usize, usize) {
-    let tri = n * (n + 1) / 2;
-    (3 * n + tri, (2 * tri + 5 * n).max(4 * n * n))
 }
 
 impl Workspace {

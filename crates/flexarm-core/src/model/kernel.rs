@@ -28,38 +28,59 @@
 //! attach after the model is final (the simulation does, with the model borrowed for the
 //! whole run).
 
+//! **The derivatives tape is compiled when it pays** (measured in docs/integrators.md,
+//! "Compiling the derivatives when they pay"): it is five to six times the terms' size and
+//! serves one call per Jacobian, so a kernel starts with the terms only, the first
+//! [`JACOBIANS_BEFORE_COMPILE`] Jacobians of its model (over every workspace it is attached to)
+//! take the dual-number passes, and the next one traces and compiles the derivatives. An
+//! explicit run never compiles them; the switch is invisible in the results, since both
+//! routes give the same bits.
+
 use std::fmt;
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
-use num_dual::Dual;
-
-use super::cholesky;
-use super::dynamics::{Attached, Derivatives, Dynamics, Workspace};
+use super::attached::{Attached, Derivatives, LazyDerivatives};
+use super::dynamics::{Dynamics, Workspace};
 use super::inertia::MAX_DOF;
-use super::inverse_dynamics::inverse_dynamics_at;
-use super::mass_bias::Terms;
-use crate::codegen::{trace, Allocation, Compiled, JitError, Tape, Traced};
+use crate::codegen::{Allocation, Compiled, JitError, Tape};
 
-/// The compiled terms and derivatives of one model.
+pub use super::kernel_tapes::{derivatives_tape, terms_tape};
+pub(super) use super::kernel_tapes::{terms_layout, triangle};
+
+/// Jacobians a kernel lets the dual-number passes compute before it compiles its derivatives
+/// tape: the break-even of the compile time against the time the compiled derivatives save per
+/// Jacobian, on the fall's and the thesis arm's models (docs/integrators.md).
+pub const JACOBIANS_BEFORE_COMPILE: usize = 1000;
+
+/// The compiled terms and (once they pay) derivatives of one model.
 pub struct Kernel {
     model: Dynamics,
     terms: Arc<Compiled>,
-    derivatives: Arc<Compiled>,
-    info: KernelInfo,
+    terms_info: TapeInfo,
+    derivatives: OnceLock<Result<(Arc<Compiled>, TapeInfo), JitError>>,
+    generic_jacobians: AtomicUsize,
+}
+
+/// Size and costs of one compiled tape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TapeInfo {
+    /// Nodes of the tape (inputs and constants included).
+    pub nodes: usize,
+    /// Time to trace it (s).
+    pub trace_s: f64,
+    /// Time to compile it (s).
+    pub compile_s: f64,
 }
 
 /// Sizes and costs of a kernel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KernelInfo {
-    /// Nodes of the terms tape (inputs and constants included).
-    pub terms_nodes: usize,
-    /// Nodes of the derivatives tape.
-    pub derivatives_nodes: usize,
-    /// Time to trace both tapes (s).
-    pub trace_s: f64,
-    /// Time to compile both tapes (s).
-    pub compile_s: f64,
+    /// The terms tape.
+    pub terms: TapeInfo,
+    /// The derivatives tape, once compiled.
+    pub derivatives: Option<TapeInfo>,
 }
 
 /// Why a kernel could not be made or attached.
@@ -86,140 +107,74 @@ impl fmt::Debug for Kernel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Kernel")
             .field("dof", &self.model.dof())
-            .field("info", &self.info)
+            .field("info", &self.info())
             .finish_non_exhaustive()
     }
 }
 
-/// The trace point: a generic state (no branch of the model depends on it), `k` blocks of
-/// `n` values and `extra` more.
-fn trace_point(n: usize, k: usize, extra: usize) -> Vec<f64> {
-    (0..k * n + extra)
-        .map(|i| 0.3 + 0.137 * (i % n) as f64 + 0.011 * (i / n) as f64)
-        .collect()
-}
-
-/// Entries of a lower triangle of size n.
-pub(super) fn triangle(n: usize) -> usize {
-    n * (n + 1) / 2
-}
-
-/// Where the outputs of the terms tape start: (qddot, L); the forces follow M's triangle.
-pub(super) fn terms_layout(n: usize) -> (usize, usize) {
-    let qdd = triangle(n) + 4 * n;
-    (qdd, qdd + n)
-}
-
-/// The tape of [`Dynamics::terms`] and the free arm's forward dynamics: `[q; qdot; tau1;
-/// tau2]` to M's lower triangle, the four forces, qddot and the factor L (module doc).
-pub fn terms_tape(d: &Dynamics) -> Tape {
-    let n = d.dof();
-    trace(&trace_point(n, 2, 2), |x, out| {
-        let (q, rest) = x.split_at(n);
-        let (qd, tau) = rest.split_at(n);
-        let mut t = Terms::<Traced>::new(n);
-        d.terms(q, qd, &mut t);
-        for j in 0..n {
-            for k in 0..=j {
-                out.push(t.mass[(j, k)]);
-            }
-        }
-        for part in [&t.coriolis, &t.gravity, &t.elastic, &t.damping] {
-            out.extend(part.iter().copied());
-        }
-        // As `forward_driven` with no joint driven: Q - h, then nalgebra's Cholesky solve.
-        let mut rhs = nalgebra::DVector::from_element(n, Traced::constant(0.0));
-        t.bias_into(&mut rhs);
-        rhs.neg_mut();
-        for j in 0..2 {
-            rhs[j] += tau[j];
-        }
-        let mut l = t.mass.as_slice().to_vec();
-        cholesky::factor(&mut l, n);
-        let b = rhs.as_mut_slice();
-        cholesky::solve(&l, n, b);
-        out.extend(b.iter().copied());
-        for j in 0..n {
-            out.extend_from_slice(&l[j + j * n..(j + 1) * n]);
-        }
-    })
-}
-
-/// The tape of the inverse-dynamics derivatives: `[q; qdot; qddot; L]` to `dr/dx_c` for each
-/// state coordinate c (n values per column, columns in state order), then the same columns
-/// times `-M^-1` with the factor L (lower triangle column by column) of the terms tape.
-pub fn derivatives_tape(d: &Dynamics) -> Tape {
-    let n = d.dof();
-    trace(&trace_point(n, 3, triangle(n)), |x, out| {
-        let (q, rest) = x.split_at(n);
-        let (qd, rest) = rest.split_at(n);
-        let (qdd, packed) = rest.split_at(n);
-        let zero = Traced::constant(0.0);
-        let one = Traced::constant(1.0);
-        let mut t = Terms::<Dual<Traced>>::new(n);
-        let qdd: Vec<Dual<Traced>> = qdd.iter().map(|&a| Dual::new(a, zero)).collect();
-        let mut qs = vec![Dual::new(zero, zero); n];
-        let mut qds = qs.clone();
-        let mut r = qs.clone();
-        let (g, md, ed) = (&d.geometry, &d.mass, &d.elastic);
-        let mut l = vec![zero; n * n];
-        let mut from = packed.iter();
-        for j in 0..n {
-            for v in &mut l[j + j * n..(j + 1) * n] {
-                *v = *from.next().expect("the factor's inputs");
-            }
-        }
-        let mut solved = Vec::with_capacity(2 * n * n);
-        let mut b = vec![zero; n];
-        for dir in 0..2 * n {
-            for i in 0..n {
-                qs[i] = Dual::new(q[i], if dir == i { one } else { zero });
-                qds[i] = Dual::new(qd[i], if dir == n + i { one } else { zero });
-            }
-            let same_q = dir > n;
-            inverse_dynamics_at(
-                g, md, ed, d.gravity, &qs, &qds, &qdd, &mut t, &mut r, same_q,
-            );
-            out.extend(r.iter().map(|v| v.eps));
-            // As `state_jacobian_driven` with no joint driven: -dr/dx, then the solve.
-            for (bi, ri) in b.iter_mut().zip(&r) {
-                *bi = -ri.eps;
-            }
-            cholesky::solve(&l, n, &mut b);
-            solved.extend_from_slice(&b);
-        }
-        out.extend(solved);
-    })
+/// Traces and compiles one tape.
+fn compile(
+    trace: impl FnOnce() -> Tape,
+    allocation: Allocation,
+) -> Result<(Compiled, TapeInfo), JitError> {
+    let start = Instant::now();
+    let tape = trace();
+    let traced = Instant::now();
+    let compiled = Compiled::with_allocation(&tape, allocation)?;
+    let info = TapeInfo {
+        nodes: tape.len(),
+        trace_s: (traced - start).as_secs_f64(),
+        compile_s: traced.elapsed().as_secs_f64(),
+    };
+    Ok((compiled, info))
 }
 
 impl Kernel {
-    /// Traces and compiles the kernel of `d`.
+    /// Traces and compiles the terms of `d`; the derivatives follow when they pay (module
+    /// doc) or on [`compile_derivatives`](Self::compile_derivatives).
     pub fn new(d: &Dynamics) -> Result<Self, KernelError> {
-        let start = Instant::now();
-        let (terms, derivatives) = (terms_tape(d), derivatives_tape(d));
-        let traced = Instant::now();
-        let compiled_terms = Compiled::new(&terms).map_err(KernelError::Compile)?;
-        // The derivatives are five to six times the terms' size and are called once per
-        // Jacobian: the fast allocation saves most of the compile time.
-        let compiled_derivatives = Compiled::with_allocation(&derivatives, Allocation::Fast)
-            .map_err(KernelError::Compile)?;
-        let info = KernelInfo {
-            terms_nodes: terms.len(),
-            derivatives_nodes: derivatives.len(),
-            trace_s: (traced - start).as_secs_f64(),
-            compile_s: traced.elapsed().as_secs_f64(),
-        };
+        let (terms, terms_info) =
+            compile(|| terms_tape(d), Allocation::Thorough).map_err(KernelError::Compile)?;
         Ok(Self {
             model: d.clone(),
-            terms: Arc::new(compiled_terms),
-            derivatives: Arc::new(compiled_derivatives),
-            info,
+            terms: Arc::new(terms),
+            terms_info,
+            derivatives: OnceLock::new(),
+            generic_jacobians: AtomicUsize::new(0),
         })
+    }
+
+    /// Traces and compiles the derivatives now, if not yet done (a no-op after that; an
+    /// error if their compilation failed, in which case the dual-number passes keep serving).
+    pub fn compile_derivatives(&self) -> Result<(), KernelError> {
+        // The derivatives are called once per Jacobian: the fast allocation saves most of the
+        // compile time.
+        let done = self.derivatives.get_or_init(|| {
+            compile(|| derivatives_tape(&self.model), Allocation::Fast)
+                .map(|(c, info)| (Arc::new(c), info))
+        });
+        done.as_ref()
+            .map(|_| ())
+            .map_err(|e| KernelError::Compile(e.clone()))
+    }
+
+    /// The compiled derivatives, if compiled.
+    fn derivatives(&self) -> Option<Arc<Compiled>> {
+        let done = self.derivatives.get()?.as_ref().ok()?;
+        Some(done.0.clone())
     }
 
     /// Sizes and costs.
     pub fn info(&self) -> KernelInfo {
-        self.info
+        let derivatives = self
+            .derivatives
+            .get()
+            .and_then(|d| d.as_ref().ok())
+            .map(|d| d.1);
+        KernelInfo {
+            terms: self.terms_info,
+            derivatives,
+        }
     }
 
     /// Whether this kernel was traced from a model equal to `d`.
@@ -250,6 +205,18 @@ impl Kernel {
     }
 }
 
+impl LazyDerivatives for Kernel {
+    /// The derivatives are compiled on the [`JACOBIANS_BEFORE_COMPILE`]-th.
+    fn after_generic_jacobian(&self) -> Option<Arc<Compiled>> {
+        let count = self.generic_jacobians.fetch_add(1, Ordering::Relaxed) + 1;
+        if count >= JACOBIANS_BEFORE_COMPILE {
+            // A failed compilation leaves the dual-number passes serving, as without a kernel.
+            let _ = self.compile_derivatives();
+        }
+        self.derivatives()
+    }
+}
+
 impl Dynamics {
     /// Lets `ws` evaluate this model with `kernel` (checked: it must have been traced from a
     /// model equal to this one). The workspace then uses it only with this very value.
@@ -263,7 +230,8 @@ impl Dynamics {
         }
         ws.kernel = Some(Attached {
             terms: kernel.terms.clone(),
-            derivatives: kernel.derivatives.clone(),
+            derivatives: kernel.derivatives(),
+            kernel,
             owner: self as *const Dynamics as usize,
         });
         Ok(())
@@ -354,9 +322,11 @@ impl Dynamics {
         false
     }
 
-    /// With a kernel attached: the inverse-dynamics derivatives at (q, qdot, qddot) into
-    /// `ws.ky`, and after a compiled forward call of the free arm at this state also their
-    /// solves (module doc); [`Derivatives::Generic`] without a kernel.
+    /// With a kernel attached whose derivatives are compiled (or now compile, module doc): the
+    /// inverse-dynamics derivatives at (q, qdot, qddot) into `ws.ky`, and after a compiled
+    /// forward call of the free arm at this state also their solves (module doc).
+    /// [`Derivatives::Generic`] otherwise, with the factor of a compiled forward call moved
+    /// where the dual-number passes' solves find it.
     pub(super) fn derivatives_in(
         &self,
         q: &[f64],
@@ -364,7 +334,19 @@ impl Dynamics {
         qdd: &[f64],
         ws: &mut Workspace,
     ) -> Derivatives {
-        if self.attached(&ws.kernel).is_none() {
+        let owner = self as *const Dynamics as usize;
+        let compiled = match ws.kernel.as_mut() {
+            Some(a) if a.owner == owner => {
+                if a.derivatives.is_none() {
+                    a.derivatives = a.kernel.after_generic_jacobian();
+                }
+                a.derivatives.is_some()
+            }
+            _ => false,
+        };
+        if !compiled {
+            // The dual-number passes, with the factor of a compiled forward call in `chol`.
+            ws.take_factor();
             return Derivatives::Generic;
         }
         let n = self.dof();
@@ -376,13 +358,13 @@ impl Dynamics {
             ws.take_factor();
         }
         let Workspace { kernel, kx, ky, .. } = ws;
-        let Some(k) = self.attached(kernel) else {
+        let Some(derivatives) = kernel.as_ref().and_then(|a| a.derivatives.as_ref()) else {
             return Derivatives::Generic;
         };
         kx[..n].copy_from_slice(q);
         kx[n..2 * n].copy_from_slice(qd);
         kx[2 * n..3 * n].copy_from_slice(&qdd[..n]);
-        k.derivatives.call(kx, ky);
+        derivatives.call(kx, ky);
         if fused {
             Derivatives::Solved(2 * n * n)
         } else {

@@ -1,5 +1,6 @@
 //! The general elastic two-link arm: kinematics, energies, equations of motion.
 pub mod arm;
+mod attached;
 pub mod cholesky;
 pub mod driven;
 pub mod dynamics;
@@ -9,6 +10,7 @@ pub mod inertia;
 pub mod inverse_dynamics;
 pub mod jacobians;
 pub mod kernel;
+mod kernel_tapes;
 pub mod kinematics;
 pub mod layout;
 pub mod linearize;
@@ -25,5 +27,5 @@ pub mod torsion_table;
 
 pub use arm::{ArmModel, BuildError};
 pub use dynamics::{Dynamics, DynamicsError, Energy, Workspace};
-pub use kernel::{Kernel, KernelError, KernelInfo};
+pub use kernel::{Kernel, KernelError, KernelInfo, TapeInfo};
 pub use spec::{ModelKind, ModelSpec};
