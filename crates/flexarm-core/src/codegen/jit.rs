@@ -5,13 +5,21 @@
 //! square root and absolute value, which are exactly rounded like Rust's), and a call of an
 //! `extern "C"` wrapper of Rust's own `f64` method for every other function (sin, cos, ...),
 //! so a compiled tape gives the same bits as [`Tape::eval`] and as the generic code on `f64`.
+//! The sine and the cosine of one value (the tapes of the arm hold six such pairs) are one
+//! call of Rust's `f64::sin_cos`, which the compiler makes one `sincos` of the C library, as
+//! it does where the generic code takes both; `tests/kernel.rs` and the interpreter test below
+//! check that the bits are those of `sin` and `cos` apart.
 //!
 //! This file holds all the `unsafe` of the module: turning the finalized code address into a
 //! function pointer, calling it, and freeing the code memory when the function is dropped.
 
 use std::fmt;
 
-use cranelift_codegen::ir::{types, AbiParam, InstBuilder, MemFlagsData, Value};
+use std::collections::HashMap;
+
+use cranelift_codegen::ir::{
+    types, AbiParam, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Value,
+};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
@@ -169,9 +177,34 @@ fn build(module: &mut JITModule, tape: &Tape) -> Result<FuncId, JitError> {
     b.seal_block(block);
     let (x, out) = (b.block_params(block)[0], b.block_params(block)[1]);
     let flags = MemFlagsData::trusted();
+    let paired = sin_cos_pairs(tape);
+    // The second value of a pair, made with the first.
+    let mut made: HashMap<usize, Value> = HashMap::new();
+    let slot = (!paired.is_empty())
+        .then(|| b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 16, 3)));
     let mut v: Vec<Value> = Vec::with_capacity(tape.len());
-    for op in tape.ops() {
+    for (node, op) in tape.ops().iter().enumerate() {
         let g = |i: u32| v[i as usize];
+        if let Some(&val) = made.get(&node) {
+            v.push(val);
+            continue;
+        }
+        if let (Some(&other), Op::Unary(u, a), Some(slot)) = (paired.get(&node), op, slot) {
+            // sin and cos of `a` by one call writing both into the stack slot.
+            let f = sigs.func(module, &mut b, Callee::SinCos)?;
+            let at = b.ins().stack_addr(ptr, slot, 0);
+            b.ins().call(f, &[g(*a), at]);
+            let sin = b.ins().load(types::F64, flags, at, 0);
+            let cos = b.ins().load(types::F64, flags, at, 8);
+            let (this, that) = if *u == Unary::Sin {
+                (sin, cos)
+            } else {
+                (cos, sin)
+            };
+            made.insert(other, that);
+            v.push(this);
+            continue;
+        }
         let val = match *op {
             Op::Input(i) => b.ins().load(types::F64, flags, x, offset(i)?),
             Op::Const(bits) => b.ins().f64const(f64::from_bits(bits)),
@@ -220,6 +253,26 @@ fn build(module: &mut JITModule, tape: &Tape) -> Result<FuncId, JitError> {
     Ok(id)
 }
 
+/// The nodes `sin(a)` and `cos(a)` of one argument `a`, each mapped to the other.
+pub(super) fn sin_cos_pairs(tape: &Tape) -> HashMap<usize, usize> {
+    let (mut sin, mut cos) = (HashMap::new(), HashMap::new());
+    for (node, op) in tape.ops().iter().enumerate() {
+        match *op {
+            Op::Unary(Unary::Sin, a) => sin.insert(a, node),
+            Op::Unary(Unary::Cos, a) => cos.insert(a, node),
+            _ => None,
+        };
+    }
+    let mut pairs = HashMap::new();
+    for (a, &s) in &sin {
+        if let Some(&c) = cos.get(a) {
+            pairs.insert(s, c);
+            pairs.insert(c, s);
+        }
+    }
+    pairs
+}
+
 /// The byte offset of element `i` of an `f64` array.
 fn offset(i: u32) -> Result<i32, JitError> {
     i32::try_from(u64::from(i) * 8).map_err(|_| JitError(format!("element {i} out of reach")))
@@ -232,6 +285,8 @@ enum Callee {
     Powi,
     Binary(Binary),
     MulAdd,
+    /// `(x, out)`: writes `sin x` and `cos x` to `out[0]` and `out[1]`.
+    SinCos,
 }
 
 /// The imported functions of one compiled function, declared once each.
@@ -256,16 +311,20 @@ impl Signatures {
             return Ok(*f);
         }
         let mut sig = module.make_signature();
+        let ptr = module.target_config().pointer_type();
         let (name, args) = match callee {
             Callee::Unary(u) => (wrappers::unary_name(u), vec![types::F64]),
             Callee::Powi => ("flexarm_powi", vec![types::F64, types::I32]),
             Callee::Binary(k) => (wrappers::binary_name(k), vec![types::F64; 2]),
             Callee::MulAdd => ("flexarm_mul_add", vec![types::F64; 3]),
+            Callee::SinCos => ("flexarm_sin_cos", vec![types::F64, ptr]),
         };
         for t in args {
             sig.params.push(AbiParam::new(t));
         }
-        sig.returns.push(AbiParam::new(types::F64));
+        if callee != Callee::SinCos {
+            sig.returns.push(AbiParam::new(types::F64));
+        }
         let id = module
             .declare_function(name, Linkage::Import, &sig)
             .map_err(err)?;
@@ -292,7 +351,7 @@ mod wrappers {
                 }
             }
             /// Every wrapper with its address.
-            pub(super) const SYMBOLS: [(&str, *const u8); 29] = [
+            pub(super) const SYMBOLS: [(&str, *const u8); 30] = [
                 $((stringify!($name), $name as *const u8),)*
                 ("flexarm_sqrt", sqrt as *const u8),
                 ("flexarm_abs", abs as *const u8),
@@ -302,6 +361,7 @@ mod wrappers {
                 ("flexarm_log", log as *const u8),
                 ("flexarm_rem", rem as *const u8),
                 ("flexarm_mul_add", mul_add as *const u8),
+                ("flexarm_sin_cos", sin_cos as *const u8),
             ];
         };
     }
@@ -354,6 +414,16 @@ mod wrappers {
     }
     extern "C" fn mul_add(x: f64, y: f64, z: f64) -> f64 {
         x.mul_add(y, z)
+    }
+    /// # Safety
+    /// `out` points to two writable `f64` (the compiled code's stack slot).
+    unsafe extern "C" fn sin_cos(x: f64, out: *mut f64) {
+        let (s, c) = x.sin_cos();
+        // SAFETY: the caller's contract above.
+        unsafe {
+            *out = s;
+            *out.add(1) = c;
+        }
     }
 
     /// The wrapper's symbol name of a function of two arguments.

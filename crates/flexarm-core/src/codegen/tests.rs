@@ -164,3 +164,29 @@ fn a_recorded_value_outside_its_trace_is_refused() {
     });
     let _ = kept.unwrap() * 2.0;
 }
+
+#[test]
+fn a_sine_and_a_cosine_of_one_value_compiled_as_one_call_give_their_own_bits() {
+    // sin and cos of x (one pair), of y (a pair whose cosine comes first), sin of x * y alone.
+    let t = tape2(|x, y| vec![x.sin(), y.cos() * x, x.cos() + y.sin(), (x * y).sin()]);
+    assert_eq!(super::jit::sin_cos_pairs(&t).len(), 4, "two pairs");
+    for allocation in [Allocation::Thorough, Allocation::Fast] {
+        let code = Compiled::with_allocation(&t, allocation).unwrap();
+        let mut out = [0.0; 4];
+        let mut worst = 0;
+        for i in 0..4000_i32 {
+            // Small arguments, where the polynomial paths serve, up to large ones, where the
+            // argument reduction does; both signs, and the multiples of pi / 4.
+            let k = f64::from(i);
+            let x = (-1.0_f64).powi(i) * 1e-6 * 1.0047_f64.powf(k);
+            let y = std::f64::consts::FRAC_PI_4 * f64::from(i - 2000) + 1e-3 * k.sin();
+            code.call(&[x, y], &mut out);
+            let want = [x.sin(), y.cos() * x, x.cos() + y.sin(), (x * y).sin()];
+            for (a, b) in out.iter().zip(&want) {
+                assert_eq!(a.to_bits(), b.to_bits(), "at x = {x:e}, y = {y:e}");
+            }
+            worst = worst.max(x.abs().log10() as i32);
+        }
+        assert!(worst >= 2, "arguments up to 1e{worst} only");
+    }
+}
