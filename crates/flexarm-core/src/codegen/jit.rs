@@ -7,7 +7,7 @@
 //! so a compiled tape gives the same bits as [`Tape::eval`] and as the generic code on `f64`.
 //! The sine and the cosine of one value (the tapes of the arm hold six such pairs) are one
 //! call of Rust's `f64::sin_cos`, which the compiler makes one `sincos` of the C library, as
-//! it does where the generic code takes both; `tests/kernel.rs` and the interpreter test below
+//! it does where the generic code takes both; `tests/kernel.rs` and a test of `codegen/tests.rs`
 //! check that the bits are those of `sin` and `cos` apart.
 //!
 //! This file holds all the `unsafe` of the module: turning the finalized code address into a
