@@ -287,7 +287,7 @@ fn the_derivatives_compile_after_the_generic_jacobians_that_pay_for_them_with_th
         let compiled = kernel.info().derivatives.is_some();
         assert_eq!(
             compiled,
-            call >= JACOBIANS_BEFORE_COMPILE,
+            call > JACOBIANS_BEFORE_COMPILE,
             "after {call} Jacobians"
         );
         let (mut va, mut vg) = (rng.vec(n, 1.0, 1.0), vec![0.0; n]);

@@ -206,10 +206,11 @@ impl Kernel {
 }
 
 impl LazyDerivatives for Kernel {
-    /// The derivatives are compiled on the [`JACOBIANS_BEFORE_COMPILE`]-th.
+    /// The derivatives are compiled on the Jacobian after the first
+    /// [`JACOBIANS_BEFORE_COMPILE`].
     fn after_generic_jacobian(&self) -> Option<Arc<Compiled>> {
         let count = self.generic_jacobians.fetch_add(1, Ordering::Relaxed) + 1;
-        if count >= JACOBIANS_BEFORE_COMPILE {
+        if count > JACOBIANS_BEFORE_COMPILE {
             // A failed compilation leaves the dual-number passes serving, as without a kernel.
             let _ = self.compile_derivatives();
         }
