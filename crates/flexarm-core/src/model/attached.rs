@@ -39,8 +39,19 @@ pub(super) enum Derivatives {
     Solved(usize),
 }
 
+/// Entries of a lower triangle of size n.
+pub(super) fn triangle(n: usize) -> usize {
+    n * (n + 1) / 2
+}
+
+/// Where the outputs of the terms tape start: (qddot, L); the forces follow M's triangle.
+pub(super) fn terms_layout(n: usize) -> (usize, usize) {
+    let qdd = triangle(n) + 4 * n;
+    (qdd, qdd + n)
+}
+
 /// Length of the kernel input and output buffers of a model with `n` coordinates.
 pub(super) fn buffer_lengths(n: usize) -> (usize, usize) {
-    let tri = n * (n + 1) / 2;
+    let tri = triangle(n);
     (3 * n + tri, (2 * tri + 5 * n).max(4 * n * n))
 }

@@ -46,8 +46,8 @@ use super::dynamics::{Dynamics, Workspace};
 use super::inertia::MAX_DOF;
 use crate::codegen::{Allocation, Compiled, JitError, Tape};
 
+use super::attached::{terms_layout, triangle};
 pub use super::kernel_tapes::{derivatives_tape, terms_tape};
-pub(super) use super::kernel_tapes::{terms_layout, triangle};
 
 /// Jacobians a kernel lets the dual-number passes compute before it compiles its derivatives
 /// tape: the break-even of the compile time against the time the compiled derivatives save per
@@ -158,22 +158,21 @@ impl Kernel {
             .map_err(|e| KernelError::Compile(e.clone()))
     }
 
+    /// The compiled derivatives and their sizes and costs, if compiled.
+    fn compiled_derivatives(&self) -> Option<&(Arc<Compiled>, TapeInfo)> {
+        self.derivatives.get()?.as_ref().ok()
+    }
+
     /// The compiled derivatives, if compiled.
     fn derivatives(&self) -> Option<Arc<Compiled>> {
-        let done = self.derivatives.get()?.as_ref().ok()?;
-        Some(done.0.clone())
+        self.compiled_derivatives().map(|d| d.0.clone())
     }
 
     /// Sizes and costs.
     pub fn info(&self) -> KernelInfo {
-        let derivatives = self
-            .derivatives
-            .get()
-            .and_then(|d| d.as_ref().ok())
-            .map(|d| d.1);
         KernelInfo {
             terms: self.terms_info,
-            derivatives,
+            derivatives: self.compiled_derivatives().map(|d| d.1),
         }
     }
 
@@ -336,32 +335,29 @@ impl Dynamics {
         ws: &mut Workspace,
     ) -> Derivatives {
         let owner = self as *const Dynamics as usize;
-        let compiled = match ws.kernel.as_mut() {
+        let derivatives = match ws.kernel.as_mut() {
             Some(a) if a.owner == owner => {
                 if a.derivatives.is_none() {
                     a.derivatives = a.kernel.after_generic_jacobian();
                 }
-                a.derivatives.is_some()
+                a.derivatives.clone()
             }
-            _ => false,
+            _ => None,
         };
-        if !compiled {
-            // The dual-number passes, with the factor of a compiled forward call in `chol`.
-            ws.take_factor();
-            return Derivatives::Generic;
-        }
         let n = self.dof();
         let fused = ws.fused;
-        if fused {
+        if fused && derivatives.is_some() {
+            // The factor of the compiled forward call is an input of the compiled solves.
             let at = terms_layout(n).1;
             let (kx, ky) = (&mut ws.kx, &ws.ky);
             kx[3 * n..3 * n + triangle(n)].copy_from_slice(&ky[at..at + triangle(n)]);
-            ws.take_factor();
         }
-        let Workspace { kernel, kx, ky, .. } = ws;
-        let Some(derivatives) = kernel.as_ref().and_then(|a| a.derivatives.as_ref()) else {
+        // And into `chol` (where the solves find it) before the derivatives overwrite `ky`.
+        ws.take_factor();
+        let Some(derivatives) = derivatives else {
             return Derivatives::Generic;
         };
+        let (kx, ky) = (&mut ws.kx, &mut ws.ky);
         kx[..n].copy_from_slice(q);
         kx[n..2 * n].copy_from_slice(qd);
         kx[2 * n..3 * n].copy_from_slice(&qdd[..n]);

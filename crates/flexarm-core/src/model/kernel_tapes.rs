@@ -5,6 +5,7 @@
 
 use num_dual::Dual;
 
+use super::attached::triangle;
 use super::cholesky;
 use super::dynamics::Dynamics;
 use super::inverse_dynamics::inverse_dynamics_at;
@@ -17,17 +18,6 @@ fn trace_point(n: usize, k: usize, extra: usize) -> Vec<f64> {
     (0..k * n + extra)
         .map(|i| 0.3 + 0.137 * (i % n) as f64 + 0.011 * (i / n) as f64)
         .collect()
-}
-
-/// Entries of a lower triangle of size n.
-pub(super) fn triangle(n: usize) -> usize {
-    n * (n + 1) / 2
-}
-
-/// Where the outputs of the terms tape start: (qddot, L); the forces follow M's triangle.
-pub(super) fn terms_layout(n: usize) -> (usize, usize) {
-    let qdd = triangle(n) + 4 * n;
-    (qdd, qdd + n)
 }
 
 /// The tape of [`Dynamics::terms`] and the free arm's forward dynamics: `[q; qdot; tau1;
