@@ -63,15 +63,18 @@ def process_wall(pool: multiprocessing.pool.Pool, n: int) -> float:
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="needs 2 cores")
 def test_two_threads_take_about_the_time_of_one() -> None:
     thesis_move()  # warm up
-    one = min(wall(1) for _ in range(2))
-    two = min(wall(2) for _ in range(2))
+    # A move takes about 50 ms, so one run is at the mercy of a single interruption (and of a
+    # one-off compile of the model's derivatives after its first 1000 Jacobians): the best of
+    # five.
+    one = min(wall(1) for _ in range(5))
+    two = min(wall(2) for _ in range(5))
     ratio = two / one
     # The same with two processes (no GIL to share) tells what the machine gives now: on
     # an idle 2-core machine about 1, on one loaded by other work up to 2.
     with multiprocessing.get_context("spawn").Pool(2) as pool:
         process_wall(pool, 2)
-        p1 = min(process_wall(pool, 1) for _ in range(2))
-        p2 = min(process_wall(pool, 2) for _ in range(2))
+        p1 = min(process_wall(pool, 1) for _ in range(5))
+        p2 = min(process_wall(pool, 2) for _ in range(5))
     machine = p2 / p1
     print(f"one move {one:.3f} s, two on two threads {two:.3f} s (ratio {ratio:.2f}); "
           f"two processes: ratio {machine:.2f}")
