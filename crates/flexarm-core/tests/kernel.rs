@@ -175,6 +175,13 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
             d.solve_mass(&mut wc, &mut vc);
             d.solve_mass(&mut wg, &mut vg);
             assert_same(&format!("{name} M^-1 v after the Jacobian"), &vc, &vg);
+            // The observer's energies, from the compiled terms.
+            let (ec, eg) = (d.energy(&q, &qd, &mut wc), d.energy(&q, &qd, &mut wg));
+            assert_same(
+                &format!("{name} energy"),
+                &[ec.kinetic, ec.gravity, ec.elastic],
+                &[eg.kinetic, eg.gravity, eg.elastic],
+            );
         }
         let one_link = d.joint2_locked();
         assert_eq!(fused, if one_link { 0 } else { 15 }, "{name}: fused calls");

@@ -205,9 +205,12 @@ impl Dynamics {
         Ok(())
     }
 
-    /// Energy at (q, qdot), split into kinetic, gravity and elastic parts (J).
+    /// Energy at (q, qdot), split into kinetic, gravity and elastic parts (J). M and K q come
+    /// from [`terms_into`](Self::terms_into): compiled when `ws` has a kernel attached, with
+    /// the generic code's bits.
     pub fn energy(&self, q: &[f64], qd: &[f64], ws: &mut Workspace) -> Energy {
-        let (kinetic, elastic) = self.kinetic_and_strain(q, qd, &mut ws.terms);
+        self.terms_into(q, qd, ws);
+        let (kinetic, elastic) = kinetic_and_strain_of(q, qd, &ws.terms);
         Energy {
             kinetic,
             gravity: self.gravity_potential(q),
@@ -224,18 +227,7 @@ impl Dynamics {
     /// Kinetic energy `1/2 qdot^T M qdot` and strain energy `1/2 q^T K q` (J).
     fn kinetic_and_strain<S: Real>(&self, q: &[S], qd: &[S], terms: &mut Terms<S>) -> (S, S) {
         self.terms(q, qd, terms);
-        let n = self.dof();
-        let half = S::from(0.5);
-        let (mut t, mut e) = (S::zero(), S::zero());
-        for i in 0..n {
-            let mut mv = S::zero();
-            for k in 0..n {
-                mv += terms.mass[(i, k)] * qd[k];
-            }
-            t += mv * qd[i];
-            e += terms.elastic[i] * q[i];
-        }
-        (t * half, e * half)
+        kinetic_and_strain_of(q, qd, terms)
     }
 
     /// Gravitational potential `g * sum(mass * height)` (J), heights Z from the joint-1 axis.
@@ -417,4 +409,21 @@ pub(super) fn solve(ws: &mut Workspace) {
     if let Some(ch) = &ws.chol {
         ch.solve_mut(&mut ws.rhs);
     }
+}
+
+/// Kinetic energy `1/2 qdot^T M qdot` and strain energy `1/2 q^T K q` (J) from the terms at
+/// (q, qdot).
+fn kinetic_and_strain_of<S: Real>(q: &[S], qd: &[S], terms: &Terms<S>) -> (S, S) {
+    let n = terms.dof();
+    let half = S::from(0.5);
+    let (mut t, mut e) = (S::zero(), S::zero());
+    for i in 0..n {
+        let mut mv = S::zero();
+        for k in 0..n {
+            mv += terms.mass[(i, k)] * qd[k];
+        }
+        t += mv * qd[i];
+        e += terms.elastic[i] * q[i];
+    }
+    (t * half, e * half)
 }

@@ -3,6 +3,7 @@
 use std::fmt;
 use std::ops::ControlFlow;
 use std::str::FromStr;
+use std::sync::Arc;
 
 use super::arm_system::{drive_state, run_kernel, ArmSystem};
 use super::auto::{auto_method_probe_into, ProbeSink};
@@ -16,6 +17,7 @@ use crate::integrate::{
 };
 use crate::model::arm::ArmModel;
 use crate::model::dynamics::{Dynamics, Workspace};
+use crate::model::Kernel;
 
 /// A method by name, or `auto` (chosen by a probe of the run's first steps, see
 /// [`auto_method_probe`](super::auto_method_probe)).
@@ -203,7 +205,8 @@ pub fn simulate<C: Controller + ?Sized>(
     opts.validate()?;
     let d = &model.dynamics;
     let t_out = opts.output_times();
-    let mut rec = Recorder::new(d, controller, t_out.len());
+    let kernel = run_kernel(model);
+    let mut rec = Recorder::new(d, controller, t_out.len(), kernel.clone());
     let (method, probe_time, kept) = match opts.method {
         MethodChoice::Fixed(m) => (m, 0.0, None),
         MethodChoice::Auto => {
@@ -217,7 +220,7 @@ pub fn simulate<C: Controller + ?Sized>(
     controller.reset(); // the probe must leave no held command behind
     let system = ArmSystem::new(d, controller)
         .with_link1_torsion(model.link1_torsion.as_ref())
-        .with_kernel(run_kernel(model));
+        .with_kernel(kernel);
     let report = match kept {
         Some((_, stats, out)) => {
             rec.out = out;
@@ -292,12 +295,24 @@ struct Recorder<'a, C: Controller + ?Sized> {
 }
 
 impl<'a, C: Controller + ?Sized> Recorder<'a, C> {
-    fn new(d: &'a Dynamics, controller: &'a C, capacity: usize) -> Self {
+    /// The observer of a run of `d`; with the run's kernel, its energies come from the
+    /// compiled terms (the generic code's bits).
+    fn new(
+        d: &'a Dynamics,
+        controller: &'a C,
+        capacity: usize,
+        kernel: Option<Arc<Kernel>>,
+    ) -> Self {
         let n = d.dof();
+        let mut ws = d.workspace();
+        if let Some(k) = kernel {
+            // A kernel of another model is not used (the generic code serves).
+            let _ = d.attach_kernel(&mut ws, k);
+        }
         Self {
             d,
             controller,
-            ws: d.workspace(),
+            ws,
             scratch: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             capacity,
             out: Recorded::default(),
