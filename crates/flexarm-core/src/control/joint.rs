@@ -26,7 +26,7 @@
 //! `1 / f` (see [`JointController::sample_period`]) so that every step spans at most
 //! one switch; the held command is then taken at most one step after `t_k`.
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use num_dual::Dual64;
 
@@ -35,15 +35,18 @@ use super::laws::{GainChoice, Law, LawKind};
 use super::servo::{Actuator, ActuatorState, Servo};
 use super::ControlError;
 use crate::model::arm::ArmModel;
-use crate::model::dynamics::Dynamics;
+use crate::model::dynamics::{Dynamics, Workspace};
 use crate::model::mass_bias::Terms;
+use crate::model::Kernel;
 use crate::trajectory::{Reference, ReferenceSource};
 
 /// Number of held commands remembered by the zero-order hold.
 pub const HOLD_SLOTS: usize = 16;
 
 struct Scratch {
-    terms: Terms<f64>,
+    /// The rigid model's workspace for the laws that use its terms, with its compiled
+    /// kernel (made on the first command; the generic code serves where it cannot be made).
+    rigid: Option<Workspace>,
     dual: Terms<Dual64>,
     held: [(i64, [f64; 2]); HOLD_SLOTS],
     next: usize,
@@ -89,7 +92,7 @@ impl<R: ReferenceSource> JointController<R> {
             rigid,
             period: None,
             scratch: Mutex::new(Scratch {
-                terms: Terms::new(2),
+                rigid: None,
                 dual: Terms::new(2),
                 held: [(i64::MIN, [0.0; 2]); HOLD_SLOTS],
                 next: 0,
@@ -153,17 +156,27 @@ impl<R: ReferenceSource> JointController<R> {
         self.scratch.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    /// The continuous command at (t, q, qdot).
+    /// The continuous command at (t, q, qdot). A law that uses the rigid model takes its
+    /// terms from the model's compiled kernel (the generic code's bits, `tests/kernel.rs`).
     fn continuous(&self, s: &mut Scratch, t: f64, q: &[f64], qd: &[f64]) -> [f64; 2] {
         let r = self.reference.reference(t);
-        let u = self.law.command(
-            &self.rigid,
-            &self.servos,
-            &r,
-            &[q[0], q[1]],
-            &[qd[0], qd[1]],
-            &mut s.terms,
-        );
+        let (q2, qd2) = ([q[0], q[1]], [qd[0], qd[1]]);
+        let ws = s.rigid.get_or_insert_with(|| {
+            let mut ws = self.rigid.workspace();
+            if self.law.uses_model() {
+                if let Ok(k) = Kernel::new(&self.rigid) {
+                    // The kernel was traced from this very model.
+                    let _ = self.rigid.attach_kernel(&mut ws, Arc::new(k));
+                }
+            }
+            ws
+        });
+        if self.law.uses_model() {
+            self.rigid.terms_into(&q2, &qd2, ws);
+        }
+        let u = self
+            .law
+            .command_from_terms(&self.servos, &r, &q2, &qd2, &ws.terms);
         let f = self.law.elastic_feedback(q, qd);
         [u[0] + f[0], u[1] + f[1]]
     }
@@ -257,5 +270,70 @@ impl<R: ReferenceSource> Controller for JointController<R> {
 
     fn drives(&self, t: f64, q: &[f64], qd: &[f64]) -> Option<[ActuatorState; 2]> {
         Some(self.actuator_state(t, q, qd))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::spec::{ModelKind, ModelSpec};
+    use crate::params::presets;
+    use crate::trajectory::{Move, Profile};
+
+    #[test]
+    fn the_compiled_rigid_terms_give_the_generic_laws_bits() {
+        let p = presets::thesis();
+        for links in [2, 1] {
+            let spec = ModelSpec::new(ModelKind::Tftfel).with_links(links);
+            let model = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
+            let ramp = Move::new([0.26; 2], [0.8; 2], 1.0, Profile::Ramp).unwrap();
+            let kinds = [
+                LawKind::IjcGravity,
+                LawKind::Nonlinear,
+                LawKind::ComputedTorque,
+            ];
+            for kind in kinds {
+                for actuator in [Actuator::Servo, Actuator::Ideal] {
+                    let c = JointController::new(
+                        &model,
+                        kind.clone(),
+                        GainChoice::Pole(60.0),
+                        actuator,
+                        ramp,
+                    )
+                    .unwrap();
+                    let mut generic = Terms::new(2);
+                    for k in 0..12 {
+                        let x = k as f64;
+                        let t = 0.1 * x;
+                        let q: Vec<f64> = (0..model.dof())
+                            .map(|i| 0.3 + 0.7 * (x + i as f64).sin())
+                            .collect();
+                        let qd: Vec<f64> = (0..model.dof())
+                            .map(|i| 2.0 * (1.3 * x - i as f64).cos())
+                            .collect();
+                        let compiled = c.continuous(&mut c.lock(), t, &q, &qd);
+                        let u = c.law.command(
+                            &c.rigid,
+                            &c.servos,
+                            &c.reference.reference(t),
+                            &[q[0], q[1]],
+                            &[qd[0], qd[1]],
+                            &mut generic,
+                        );
+                        let f = c.law.elastic_feedback(&q, &qd);
+                        let want = [u[0] + f[0], u[1] + f[1]];
+                        assert_eq!(
+                            compiled.map(f64::to_bits),
+                            want.map(f64::to_bits),
+                            "{kind:?} {actuator:?} {links} links at {t} s"
+                        );
+                    }
+                    let s = c.lock();
+                    let ws = s.rigid.as_ref().expect("the rigid workspace");
+                    assert!(ws.is_compiled(), "{kind:?}: the rigid model's kernel");
+                }
+            }
+        }
     }
 }

@@ -189,13 +189,13 @@ impl Law {
     }
 
     /// Whether the law uses the rigid model's terms.
-    fn uses_model(&self) -> bool {
+    pub(crate) fn uses_model(&self) -> bool {
         !matches!(self.kind, LawKind::Ijc | LawKind::Ffc { .. })
     }
 
     /// The joint-state part of the command (everything but the `ffc` elastic feedback),
-    /// for any scalar (dual numbers give its exact derivative).
-    #[allow(clippy::too_many_arguments)]
+    /// for any scalar (dual numbers give its exact derivative), with the rigid model's
+    /// terms at (q, qdot) from the generic code.
     pub(crate) fn command<S: Real>(
         &self,
         rigid: &Dynamics,
@@ -205,6 +205,22 @@ impl Law {
         qd: &[S; 2],
         terms: &mut Terms<S>,
     ) -> [S; 2] {
+        if self.uses_model() {
+            rigid.terms(q, qd, terms);
+        }
+        self.command_from_terms(servos, reference, q, qd, terms)
+    }
+
+    /// [`command`](Self::command) with the rigid model's terms at (q, qdot) given (read only
+    /// by the laws that [use the model](Self::uses_model)).
+    pub(crate) fn command_from_terms<S: Real>(
+        &self,
+        servos: &[Option<Servo>; 2],
+        reference: &Reference,
+        q: &[S; 2],
+        qd: &[S; 2],
+        terms: &Terms<S>,
+    ) -> [S; 2] {
         let (th_r, dth_r, acc_r) = (&reference.angle, &reference.rate, &reference.acceleration);
         let e = [0, 1].map(|i| S::from(th_r[i]) - q[i]);
         let ed = [0, 1].map(|i| S::from(dth_r[i]) - qd[i]);
@@ -212,7 +228,6 @@ impl Law {
         if !self.uses_model() {
             return pd;
         }
-        rigid.terms(q, qd, terms);
         let disturbance = |d: S, i: usize| match servos[i] {
             Some(s) => d * S::from(1.0 / s.torque_per_volt()),
             None => d,
