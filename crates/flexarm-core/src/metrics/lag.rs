@@ -23,7 +23,9 @@
 //! `J` is evaluated on a uniform grid of `tau` whose step is at most the
 //! smallest sample interval (between 50 and 1000 grid intervals); the grid
 //! minimum is then refined by golden-section search on the bracket formed by
-//! its two neighbours, to `1e-9 tau_max`. This finds the global minimum on
+//! its two neighbours, to `1e-9 tau_max`. (On the grid a shift is dropped as
+//! soon as its partial sum of squares shows it cannot beat the best so far,
+//! which changes no result.) This finds the global minimum on
 //! the grid's resolution and converges within the bracket; the answer
 //! resolves the true delay of a shifted copy to well within one sample step.
 
@@ -46,16 +48,33 @@ pub struct Lag {
 
 /// RMS of `theta[k] - theta_ref(t[k] - tau)` over the samples `window` (rad).
 fn rms_at(t: &[f64], theta: &[f64], theta_ref: &[f64], window: &[usize], tau: f64) -> f64 {
+    rms_below(t, theta, theta_ref, window, tau, f64::INFINITY).unwrap_or(f64::INFINITY)
+}
+
+/// [`rms_at`], or `None` as soon as it is sure not to be below `bound`: the sum of squares
+/// only grows (each rounded addition of a non-negative term is monotone), so an RMS of the
+/// partial sum at or above `bound` means the whole one is too. The sum is the one `rms_at`
+/// forms, term by term in the same order, so a value returned has its bits.
+fn rms_below(
+    t: &[f64],
+    theta: &[f64],
+    theta_ref: &[f64],
+    window: &[usize],
+    tau: f64,
+    bound: f64,
+) -> Option<f64> {
     // The window's times increase, so the shifted queries do too.
     let mut reference = Forward::new(t, theta_ref);
-    let sum: f64 = window
-        .iter()
-        .map(|&k| {
-            let e = theta[k] - reference.at(t[k] - tau);
-            e * e
-        })
-        .sum();
-    (sum / window.len() as f64).sqrt()
+    let len = window.len() as f64;
+    let mut sum = 0.0;
+    for (m, &k) in window.iter().enumerate() {
+        let e = theta[k] - reference.at(t[k] - tau);
+        sum += e * e;
+        if m % 64 == 63 && (sum / len).sqrt() >= bound {
+            return None;
+        }
+    }
+    Some((sum / len).sqrt())
 }
 
 /// Golden-section minimization of `f` on `[a, b]` to width `tol`.
@@ -111,8 +130,9 @@ pub fn best_lag(
     let step = tau_max / n as f64;
     let (mut i_best, mut j_best) = (0, f64::INFINITY);
     for i in 0..=n {
-        let v = j(i as f64 * step);
-        if v < j_best {
+        // A shift whose RMS cannot beat the best so far is dropped part way.
+        let v = rms_below(t, theta, theta_ref, &window, i as f64 * step, j_best);
+        if let Some(v) = v.filter(|&v| v < j_best) {
             (i_best, j_best) = (i, v);
         }
     }
@@ -146,6 +166,30 @@ mod tests {
         let r: Vec<f64> = t.iter().map(|&x| m.reference(x).angle[0]).collect();
         let y: Vec<f64> = t.iter().map(|&x| m.reference(x - delay).angle[0]).collect();
         (t, r, y)
+    }
+
+    #[test]
+    fn a_shift_is_dropped_only_when_its_rms_is_not_below_the_bound() {
+        let (t, r, y) = delayed(Profile::Ramp, 1e-3, 0.0371);
+        let window: Vec<usize> = (500..1500).collect();
+        let (mut dropped, mut kept) = (0, 0);
+        for i in 0..40 {
+            let tau = 0.005 * i as f64;
+            let full = rms_at(&t, &y, &r, &window, tau);
+            for bound in [0.0, 0.5 * full, full, 1.5 * full, f64::INFINITY] {
+                match rms_below(&t, &y, &r, &window, tau, bound) {
+                    Some(v) => {
+                        assert_eq!(v.to_bits(), full.to_bits(), "tau {tau}");
+                        kept += 1;
+                    }
+                    None => {
+                        assert!(full >= bound, "tau {tau}: {full} dropped at {bound}");
+                        dropped += 1;
+                    }
+                }
+            }
+        }
+        assert!(dropped > 40 && kept > 40, "dropped {dropped}, kept {kept}");
     }
 
     #[test]
