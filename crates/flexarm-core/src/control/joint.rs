@@ -157,13 +157,14 @@ impl<R: ReferenceSource> JointController<R> {
     }
 
     /// The continuous command at (t, q, qdot). A law that uses the rigid model takes its
-    /// terms from the model's compiled kernel (the generic code's bits, `tests/kernel.rs`).
+    /// terms from the model's compiled kernel (the generic code's bits, unit test below).
     fn continuous(&self, s: &mut Scratch, t: f64, q: &[f64], qd: &[f64]) -> [f64; 2] {
         let r = self.reference.reference(t);
         let (q2, qd2) = ([q[0], q[1]], [qd[0], qd[1]]);
+        let uses_model = self.law.uses_model();
         let ws = s.rigid.get_or_insert_with(|| {
             let mut ws = self.rigid.workspace();
-            if self.law.uses_model() {
+            if uses_model {
                 if let Ok(k) = Kernel::new(&self.rigid) {
                     // The kernel was traced from this very model.
                     let _ = self.rigid.attach_kernel(&mut ws, Arc::new(k));
@@ -171,7 +172,7 @@ impl<R: ReferenceSource> JointController<R> {
             }
             ws
         });
-        if self.law.uses_model() {
+        if uses_model {
             self.rigid.terms_into(&q2, &qd2, ws);
         }
         let u = self

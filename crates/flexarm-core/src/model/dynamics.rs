@@ -210,7 +210,7 @@ impl Dynamics {
     /// the generic code's bits.
     pub fn energy(&self, q: &[f64], qd: &[f64], ws: &mut Workspace) -> Energy {
         self.terms_into(q, qd, ws);
-        let (kinetic, elastic) = kinetic_and_strain_of(q, qd, &ws.terms);
+        let (kinetic, elastic) = kinetic_and_strain(q, qd, &ws.terms);
         Energy {
             kinetic,
             gravity: self.gravity_potential(q),
@@ -220,14 +220,9 @@ impl Dynamics {
 
     /// Total energy T + V for any scalar type (for exact time derivatives along a motion).
     pub fn total_energy<S: Real>(&self, q: &[S], qd: &[S], terms: &mut Terms<S>) -> S {
-        let (t, e) = self.kinetic_and_strain(q, qd, terms);
-        t + e + self.gravity_potential(q)
-    }
-
-    /// Kinetic energy `1/2 qdot^T M qdot` and strain energy `1/2 q^T K q` (J).
-    fn kinetic_and_strain<S: Real>(&self, q: &[S], qd: &[S], terms: &mut Terms<S>) -> (S, S) {
         self.terms(q, qd, terms);
-        kinetic_and_strain_of(q, qd, terms)
+        let (t, e) = kinetic_and_strain(q, qd, terms);
+        t + e + self.gravity_potential(q)
     }
 
     /// Gravitational potential `g * sum(mass * height)` (J), heights Z from the joint-1 axis.
@@ -413,7 +408,7 @@ pub(super) fn solve(ws: &mut Workspace) {
 
 /// Kinetic energy `1/2 qdot^T M qdot` and strain energy `1/2 q^T K q` (J) from the terms at
 /// (q, qdot).
-fn kinetic_and_strain_of<S: Real>(q: &[S], qd: &[S], terms: &Terms<S>) -> (S, S) {
+fn kinetic_and_strain<S: Real>(q: &[S], qd: &[S], terms: &Terms<S>) -> (S, S) {
     let n = terms.dof();
     let half = S::from(0.5);
     let (mut t, mut e) = (S::zero(), S::zero());
