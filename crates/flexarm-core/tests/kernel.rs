@@ -10,7 +10,7 @@ use common::rng::Rng;
 use std::sync::Arc;
 
 use flexarm_core::benchmark::fall::fall_model;
-use flexarm_core::codegen::Compiled;
+use flexarm_core::codegen::{Allocation, Compiled};
 use flexarm_core::control::Passive;
 use flexarm_core::integrate::OdeSystem;
 use flexarm_core::model::arm::ArmModel;
@@ -196,8 +196,12 @@ fn the_interpreter_and_the_compiled_code_give_the_same_bits() {
         .with_damping(0.02);
     let m = ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap();
     let mut rng = Rng(5);
-    for tape in [terms_tape(&m.dynamics), derivatives_tape(&m.dynamics)] {
-        let code = Compiled::new(&tape).unwrap();
+    // Both allocations, with Cranelift's IR verifier on (the runs compile without it).
+    for (tape, allocation) in [
+        (terms_tape(&m.dynamics), Allocation::Thorough),
+        (derivatives_tape(&m.dynamics), Allocation::Fast),
+    ] {
+        let code = Compiled::verified(&tape, allocation).unwrap();
         let mut out = vec![0.0; tape.outputs().len()];
         for _ in 0..20 {
             let x = rng.vec(tape.inputs(), 3.0, 1.0);

@@ -106,7 +106,22 @@ impl Compiled {
     }
 
     /// Compiles `tape` for the host with the given register allocation.
+    ///
+    /// Cranelift's IR verifier is off: it checks the function this module builds, which is
+    /// the same for every tape up to its length, and it cost 15 to 20 % of a terms compile
+    /// and over 40 % of a derivatives compile (docs/integrators.md). [`verified`](Self::verified)
+    /// turns it on; the tests compile the model's tapes that way.
     pub fn with_allocation(tape: &Tape, allocation: Allocation) -> Result<Self, JitError> {
+        Self::compile(tape, allocation, false)
+    }
+
+    /// Like [`with_allocation`](Self::with_allocation) with Cranelift's IR verifier on: a
+    /// malformed function is an error instead of undefined machine code.
+    pub fn verified(tape: &Tape, allocation: Allocation) -> Result<Self, JitError> {
+        Self::compile(tape, allocation, true)
+    }
+
+    fn compile(tape: &Tape, allocation: Allocation, verify: bool) -> Result<Self, JitError> {
         let mut flags = settings::builder();
         flags.set("use_colocated_libcalls", "false").map_err(err)?;
         flags.set("is_pic", "false").map_err(err)?;
@@ -116,6 +131,9 @@ impl Compiled {
             Allocation::Fast => "single_pass",
         };
         flags.set("regalloc_algorithm", regalloc).map_err(err)?;
+        flags
+            .set("enable_verifier", if verify { "true" } else { "false" })
+            .map_err(err)?;
         let isa = cranelift_native::builder()
             .map_err(err)?
             .finish(settings::Flags::new(flags))

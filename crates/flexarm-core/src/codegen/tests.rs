@@ -97,7 +97,7 @@ fn every_function_gives_the_bits_of_f64_interpreted_and_compiled() {
     for u in Unary::ALL {
         let t = trace(&at, |x, out| out.push(x[0].unary(u)));
         for allocation in [Allocation::Thorough, Allocation::Fast] {
-            let code = Compiled::with_allocation(&t, allocation).unwrap();
+            let code = Compiled::verified(&t, allocation).unwrap();
             for x in [0.37, 0.93, -0.42, 2.5, 1e-3] {
                 let want = u.apply(x);
                 let mut got = [0.0];
@@ -171,7 +171,7 @@ fn a_sine_and_a_cosine_of_one_value_compiled_as_one_call_give_their_own_bits() {
     let t = tape2(|x, y| vec![x.sin(), y.cos() * x, x.cos() + y.sin(), (x * y).sin()]);
     assert_eq!(super::jit::sin_cos_pairs(&t).len(), 4, "two pairs");
     for allocation in [Allocation::Thorough, Allocation::Fast] {
-        let code = Compiled::with_allocation(&t, allocation).unwrap();
+        let code = Compiled::verified(&t, allocation).unwrap();
         let mut out = [0.0; 4];
         let mut worst = 0;
         for i in 0..4000_i32 {
