@@ -15,7 +15,7 @@
 
 use std::fmt;
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use cranelift_codegen::ir::{
     types, AbiParam, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Value,
@@ -197,7 +197,7 @@ fn build(module: &mut JITModule, tape: &Tape) -> Result<FuncId, JitError> {
     let flags = MemFlagsData::trusted();
     let paired = sin_cos_pairs(tape);
     // The second value of a pair, made with the first.
-    let mut made: HashMap<usize, Value> = HashMap::new();
+    let mut made: HashMap<usize, Value> = HashMap::default();
     let slot = (!paired.is_empty())
         .then(|| b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 16, 3)));
     let mut v: Vec<Value> = Vec::with_capacity(tape.len());
@@ -273,7 +273,7 @@ fn build(module: &mut JITModule, tape: &Tape) -> Result<FuncId, JitError> {
 
 /// The nodes `sin(a)` and `cos(a)` of one argument `a`, each mapped to the other.
 pub(super) fn sin_cos_pairs(tape: &Tape) -> HashMap<usize, usize> {
-    let (mut sin, mut cos) = (HashMap::new(), HashMap::new());
+    let (mut sin, mut cos) = (HashMap::default(), HashMap::default());
     for (node, op) in tape.ops().iter().enumerate() {
         match *op {
             Op::Unary(Unary::Sin, a) => sin.insert(a, node),
@@ -281,7 +281,7 @@ pub(super) fn sin_cos_pairs(tape: &Tape) -> HashMap<usize, usize> {
             _ => None,
         };
     }
-    let mut pairs = HashMap::new();
+    let mut pairs = HashMap::default();
     for (a, &s) in &sin {
         if let Some(&c) = cos.get(a) {
             pairs.insert(s, c);

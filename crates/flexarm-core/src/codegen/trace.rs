@@ -21,7 +21,7 @@
 //! point (`tests/kernel.rs`), which is what guards this.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use super::op::{Binary, Op, Unary};
 use super::tape::Tape;
@@ -94,7 +94,7 @@ impl Drop for Restore {
 pub fn trace(at: &[f64], f: impl FnOnce(&[Traced], &mut Vec<Traced>)) -> Tape {
     let fresh = Recorder {
         ops: Vec::new(),
-        index: HashMap::new(),
+        index: HashMap::default(),
     };
     let prev = RECORDER.with(|r| r.borrow_mut().replace(fresh));
     let restore = Restore(prev);
