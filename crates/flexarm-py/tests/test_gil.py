@@ -64,7 +64,7 @@ def process_wall(pool: multiprocessing.pool.Pool, n: int) -> float:
 def test_two_threads_take_about_the_time_of_one() -> None:
     thesis_move()  # warm up
     # A move takes about 50 ms, so one run is at the mercy of a single interruption (and of a
-    # one-off compile of the model's derivatives after its first 1000 Jacobians): the best of
+    # one-off compile of the model's derivatives after its first 500 Jacobians): the best of
     # five.
     one = min(wall(1) for _ in range(5))
     two = min(wall(2) for _ in range(5))

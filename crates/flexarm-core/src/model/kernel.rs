@@ -52,7 +52,7 @@ pub use super::kernel_tapes::{derivatives_tape, terms_tape};
 /// Jacobians a kernel lets the dual-number passes compute before it compiles its derivatives
 /// tape: the break-even of the compile time against the time the compiled derivatives save per
 /// Jacobian, on the fall's and the thesis arm's models (docs/integrators.md).
-pub const JACOBIANS_BEFORE_COMPILE: usize = 1000;
+pub const JACOBIANS_BEFORE_COMPILE: usize = 500;
 
 /// The compiled terms and (once they pay) derivatives of one model.
 pub struct Kernel {
