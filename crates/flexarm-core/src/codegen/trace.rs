@@ -20,8 +20,8 @@
 //! The model's kernels are checked against the generic code at states far from the trace
 //! point (`tests/kernel.rs`), which is what guards this.
 
-use std::cell::RefCell;
 use rustc_hash::FxHashMap as HashMap;
+use std::cell::RefCell;
 
 use super::op::{Binary, Op, Unary};
 use super::tape::Tape;

@@ -2,8 +2,9 @@
 //! statistics and failure semantics as the diffsol loop (`diffsol_driver.rs`).
 //!
 //! * **Method**: `CV_ADAMS` (Adams-Moulton, orders 1-12) with CVODE's default Newton
-//!   iteration on the dense direct linear solver, the Jacobian from
-//!   [`OdeSystem::jacobian`]; local error in CVODE's weighted RMS norm with weights
+//!   iteration on a dense direct linear solver (SUNDIALS' own, or for a second-order system,
+//!   [`OdeSystem::second_order`], the half-size Schur complement of `cvode_schur.rs`), the
+//!   Jacobian from [`OdeSystem::jacobian`]; local error in CVODE's weighted RMS norm with weights
 //!   `1 / (rtol |y_i| + atol)` (the norm of the other drivers).
 //! * **Steps**: `CVode` in `CV_ONE_STEP` mode, one accepted step per call (rejected attempts are
 //!   retried inside the call).
@@ -261,8 +262,12 @@ fn setup<S: OdeSystem + ?Sized>(
         check("CVodeSetUserData", sun::CVodeSetUserData(mem, ud))?;
         cv.matrix = sun::SUNDenseMatrix(len, len, cv.ctx);
         not_null("SUNDenseMatrix", cv.matrix.is_null())?;
-        cv.solver = sun::SUNLinSol_Dense(cv.y, cv.matrix, cv.ctx);
-        not_null("SUNLinSol_Dense", cv.solver.is_null())?;
+        cv.solver = if data.system.second_order() {
+            super::cvode_schur::new_solver(cv.ctx, n)
+        } else {
+            sun::SUNLinSol_Dense(cv.y, cv.matrix, cv.ctx)
+        };
+        not_null("the linear solver", cv.solver.is_null())?;
         check(
             "CVodeSetLinearSolver",
             sun::CVodeSetLinearSolver(mem, cv.solver, cv.matrix),

@@ -29,6 +29,8 @@
 mod cvode_context;
 #[cfg(feature = "cvode")]
 mod cvode_driver;
+#[cfg(feature = "cvode")]
+mod cvode_schur;
 mod diffsol_driver;
 mod drive;
 mod equations;

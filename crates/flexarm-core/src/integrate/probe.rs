@@ -131,6 +131,9 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Counting<'_, S> {
     fn check(&self, t: f64, x: &[f64]) -> Result<(), String> {
         self.inner.check(t, x)
     }
+    fn second_order(&self) -> bool {
+        self.inner.second_order()
+    }
 }
 
 /// Where a probe window starts or ends: after an accepted step count, or at the first

@@ -33,6 +33,15 @@ pub trait OdeSystem {
         finite_difference_jacobian(self, t, x, jac);
     }
 
+    /// Whether the state is `x = [p; v]` with `p' = v` for its first `dim / 2` components
+    /// (a second-order system in first-order form), so that the Jacobian's top half is
+    /// `[0, D]` with `D` diagonal (the identity, or zeros where a coordinate is held). The
+    /// `adams` driver then solves its Newton systems by the half-size Schur complement
+    /// (`integrate/cvode_schur.rs`; it checks the structure on every matrix and falls back to
+    /// the full factor). The default is `false`.
+    fn second_order(&self) -> bool {
+        false
+    }
     /// Optional check called after each accepted step with the new time `t` (s) and state
     /// `x`. Returning `Err(reason)` ends the run with `Status::Failed` at `t` (e.g. a singular
     /// mass matrix was detected). The default accepts every state.

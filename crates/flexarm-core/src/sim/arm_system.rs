@@ -128,6 +128,11 @@ impl<C: Controller + ?Sized> OdeSystem for ArmSystem<'_, C> {
         2 * self.dynamics.dof()
     }
 
+    /// `x = [q; qdot]` and `q' = qdot` (or the prescribed rate, whose row the Jacobian zeroes).
+    fn second_order(&self) -> bool {
+        true
+    }
+
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         let n = self.dynamics.dof();
         let (q, qd) = x.split_at(n);
