@@ -181,16 +181,11 @@ impl Content {
             Some(true) => {
                 let m = self.n / 2;
                 // rhs = [b1; b2] -> [b1; b2 - N21 b1] -> [b1; x2] -> [b1 - C x2; x2]
+                let (mut top, mut bottom) = self.rhs.rows_range_pair_mut(..m, m..);
+                bottom.gemv(-1.0, &self.n21, &top, 1.0);
+                let ok = self.half.solve(&mut bottom);
                 for i in 0..m {
-                    let mut s = self.rhs[m + i];
-                    for k in 0..m {
-                        s -= self.n21[(i, k)] * self.rhs[k];
-                    }
-                    self.rhs[m + i] = s;
-                }
-                let ok = self.half.solve(&mut self.rhs.rows_mut(m, m));
-                for i in 0..m {
-                    self.rhs[i] -= self.c[i] * self.rhs[m + i];
+                    top[i] -= self.c[i] * bottom[i];
                 }
                 ok
             }
