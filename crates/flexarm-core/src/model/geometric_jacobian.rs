@@ -6,7 +6,10 @@
 //! about the spatial axis `s_k` through the pivot `c_k`:
 //! `s = [e_X, R1 e_x, Rt1 e_y, R2 e_x, R2 e_x, R3 e_y]`, pivots `[0, p1, p1, p1, p2, p2]`.
 //! So along alpha_k a carried point P moves by `s_k x (P - c_k)`, a carried vector v
-//! by `s_k x v`, and a frame F gains the body-frame angular rate `F^T s_k`. The bending
+//! by `s_k x v`, and a frame F gains the body-frame angular rate `F^T s_k`; the frames'
+//! body rates are formed down the chain in body axes instead ([`body_rates`]:
+//! `Omega_{k+1} = ROT_k^T Omega_k + alphadot_k e_k`, one elementary rotation per step, which
+//! keeps the zeros of the local axes that `F^T s_k` would fill). The bending
 //! coordinates d_ik also translate what follows: h_ik by `R_i e_z` and the link tip by
 //! `phi_ik(l_i) R_i e_z`. Column j of the Jacobian sums these with the weights
 //! `d alpha_k / d q_j`. `jacobians.rs` computes the same columns by dual numbers; a
@@ -65,8 +68,9 @@ impl Geometry {
                 self.bending_shift(1, j, q, &ez2, &pose.objects[1][1], &mut col.objects[1]);
             col.objects[1][0] = point(1, &p1) + shift1;
             col.payload = point(6, &pose.payload) + shift1 + shift2;
+            let body = body_rates(&pose.trig, &da.map(c::<S>));
             for (f, depth) in frame_depth {
-                col.omega[f] = pose.frames[f].transpose() * w[depth];
+                col.omega[f] = body[depth];
             }
         }
     }
@@ -115,6 +119,54 @@ impl Geometry {
         }
         shift
     }
+}
+
+/// The local axis of each chain rotation: 0 for x, 1 for y.
+const LOCAL_AXIS: [usize; 6] = [0, 0, 1, 0, 0, 1];
+
+/// `ROT_k(alpha_k)^T v` for chain rotation k, given `(sin, cos)` of its angle.
+fn unrotate<S: Real>(k: usize, (s, c): (S, S), v: &Vector3<S>) -> Vector3<S> {
+    if LOCAL_AXIS[k] == 0 {
+        Vector3::new(v.x, c * v.y + s * v.z, c * v.z - s * v.y)
+    } else {
+        Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z)
+    }
+}
+
+/// `rate` along the local axis of chain rotation k.
+fn along<S: Real>(k: usize, rate: S) -> Vector3<S> {
+    let z = S::zero();
+    if LOCAL_AXIS[k] == 0 {
+        Vector3::new(rate, z, z)
+    } else {
+        Vector3::new(z, rate, z)
+    }
+}
+
+/// Body-frame angular rates down the chain for the angle rates `ad`: entry `d` is the rate of
+/// the frame after the first `d` rotations in its own axes (`[0, R1, .., R3]` at 1, 3, 4, 6),
+/// by `Omega_{k+1} = ROT_k^T Omega_k + alphadot_k e_k`.
+pub(crate) fn body_rates<S: Real>(trig: &[(S, S); 6], ad: &[S; 6]) -> [Vector3<S>; 7] {
+    let mut w = [Vector3::zeros(); 7];
+    for k in 0..6 {
+        w[k + 1] = unrotate(k, trig[k], &w[k]) + along(k, ad[k]);
+    }
+    w
+}
+
+/// The body-frame angular accelerations at zero angle accelerations that go with
+/// [`body_rates`] `w`: `Omegadot_{k+1} = ROT_k^T Omegadot_k + Omega_{k+1} x alphadot_k e_k`
+/// (the derivative of `ROT_k^T` turns `ROT_k^T Omega_k` about `-alphadot_k e_k`).
+pub(crate) fn body_bias<S: Real>(
+    trig: &[(S, S); 6],
+    ad: &[S; 6],
+    w: &[Vector3<S>; 7],
+) -> [Vector3<S>; 7] {
+    let mut a = [Vector3::zeros(); 7];
+    for k in 0..6 {
+        a[k + 1] = unrotate(k, trig[k], &a[k]) + w[k + 1].cross(&along(k, ad[k]));
+    }
+    a
 }
 
 #[cfg(test)]

@@ -77,6 +77,8 @@ pub struct Pose<D: Real> {
     pub tips: [Vector3<D>; 2],
     /// Payload centre of gravity pc (m).
     pub payload: Vector3<D>,
+    /// `(sin, cos)` of the six chain [`angles`](Geometry::angles) the pose was built from.
+    pub trig: [(D, D); 6],
 }
 
 impl<D: Real> Pose<D> {
@@ -88,6 +90,7 @@ impl<D: Real> Pose<D> {
             objects: [[z; MAX_OBJECTS]; 2],
             tips: [z; 2],
             payload: z,
+            trig: [(D::zero(), D::zero()); 6],
         }
     }
 }
@@ -207,6 +210,7 @@ impl Geometry {
         out.payload = p2 + r3 * e;
         out.frames = [r1, rt1, r2, r3];
         out.tips = [p1, p2];
+        out.trig = *trig;
     }
 
     /// Where a rigid arm at the same joint angles would put the payload CG (m).

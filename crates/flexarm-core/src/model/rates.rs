@@ -7,8 +7,10 @@
 //! fixed in the frame before rotation i, so `sdot_i = W_i x s_i`, and the angular
 //! acceleration at qddot = 0 (the bias) is `A_k = sum_{i<k} (W_i x s_i) alphadot_i`. A body
 //! frame F has the body rate `F^T W` and bias `F^T A` (the `W x W` part of `Rddot` is
-//! symmetric and drops out). A vector v carried by the frame moves by `vdot = W x v`,
-//! `vddot = A x v + W x vdot`; the bending vectors `h = d R e_z` and the foreshortening
+//! symmetric and drops out); both are formed down the chain in body axes, one elementary
+//! rotation per step (`geometric_jacobian.rs`, `body_rates` and `body_bias`), which costs
+//! fewer operations than the products with `F^T`. A vector v carried by the frame moves by
+//! `vdot = W x v`, `vddot = A x v + W x vdot`; the bending vectors `h = d R e_z` and the foreshortening
 //! objects `f = d_j d_k g` add the product rule in their coordinates; a link tip (the
 //! next link's origin) is the fixed linear combination of its link's objects that
 //! `kinematics.rs` builds it from. `jacobians.rs` computes the same rates by second-order
@@ -17,6 +19,7 @@
 use nalgebra::Vector3;
 
 use super::foreshortening::slope_pairs_fixed;
+use super::geometric_jacobian::{body_bias, body_rates};
 use super::jacobians::{PoseRates, PoseTangent};
 use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
 use super::scalar::{c, Real};
@@ -60,15 +63,16 @@ impl Geometry {
             w[k + 1] = w[k] + axes[k] * ad[k];
             a[k + 1] = a[k] + w[k].cross(&axes[k]) * ad[k];
         }
+        let wb = body_rates(&pose.trig, &ad);
+        let ab = body_bias(&pose.trig, &ad, &wb);
         for (f, depth) in [
             (FRAME_LINK1, 1),
             (FRAME_HOUSING, 3),
             (FRAME_LINK2, 4),
             (FRAME_PAYLOAD, 6),
         ] {
-            let ft = pose.frames[f].transpose();
-            vel.omega[f] = ft * w[depth];
-            bias.omega[f] = ft * a[depth];
+            vel.omega[f] = wb[depth];
+            bias.omega[f] = ab[depth];
         }
         let origin2 = self.link_rates(0, q, qd, (&w[1], &a[1]), None, pose, vel, bias);
         let tip2 = self.link_rates(1, q, qd, (&w[4], &a[4]), Some(origin2), pose, vel, bias);
