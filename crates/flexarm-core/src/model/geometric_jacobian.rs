@@ -7,7 +7,7 @@
 //! `s = [e_X, R1 e_x, Rt1 e_y, R2 e_x, R2 e_x, R3 e_y]`, pivots `[0, p1, p1, p1, p2, p2]`.
 //! So along alpha_k a carried point P moves by `s_k x (P - c_k)`, a carried vector v
 //! by `s_k x v`, and a frame F gains the body-frame angular rate `F^T s_k`; the frames'
-//! body rates are formed down the chain in body axes instead ([`body_rates`]:
+//! body rates are formed down the chain in body axes instead (`body_rates`:
 //! `Omega_{k+1} = ROT_k^T Omega_k + alphadot_k e_k`, one elementary rotation per step, which
 //! keeps the zeros of the local axes that `F^T s_k` would fill). The bending
 //! coordinates d_ik also translate what follows: h_ik by `R_i e_z` and the link tip by
