@@ -42,6 +42,7 @@ pub trait OdeSystem {
     fn second_order(&self) -> bool {
         false
     }
+
     /// Optional check called after each accepted step with the new time `t` (s) and state
     /// `x`. Returning `Err(reason)` ends the run with `Status::Failed` at `t` (e.g. a singular
     /// mass matrix was detected). The default accepts every state.
