@@ -21,7 +21,7 @@ use super::jacobians::PoseTangent;
 use super::kinematics::{
     Geometry, Pose, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS,
 };
-use super::scalar::{c, Real};
+use super::scalar::{c, rot_x_transpose_mul, rot_y_transpose_mul, Real};
 
 impl Geometry {
     /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j.
@@ -127,9 +127,9 @@ const LOCAL_AXIS: [usize; 6] = [0, 0, 1, 0, 0, 1];
 /// `ROT_k(alpha_k)^T v` for chain rotation k, given `(sin, cos)` of its angle.
 fn unrotate<S: Real>(k: usize, (s, c): (S, S), v: &Vector3<S>) -> Vector3<S> {
     if LOCAL_AXIS[k] == 0 {
-        Vector3::new(v.x, c * v.y + s * v.z, c * v.z - s * v.y)
+        rot_x_transpose_mul(s, c, v)
     } else {
-        Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z)
+        rot_y_transpose_mul(s, c, v)
     }
 }
 

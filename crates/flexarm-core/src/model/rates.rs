@@ -10,8 +10,8 @@
 //! symmetric and drops out); both are formed down the chain in body axes, one elementary
 //! rotation per step (`geometric_jacobian.rs`, `body_rates` and `body_bias`), which costs
 //! fewer operations than the products with `F^T`. A vector v carried by the frame moves by
-//! `vdot = W x v`, `vddot = A x v + W x vdot`; the bending vectors `h = d R e_z` and the foreshortening
-//! objects `f = d_j d_k g` add the product rule in their coordinates; a link tip (the
+//! `vdot = W x v`, `vddot = A x v + W x vdot`; the bending vectors `h = d R e_z` and the
+//! foreshortening objects `f = d_j d_k g` add the product rule in their coordinates; a link tip (the
 //! next link's origin) is the fixed linear combination of its link's objects that
 //! `kinematics.rs` builds it from. `jacobians.rs` computes the same rates by second-order
 //! dual numbers; a unit test checks that the two agree.

@@ -41,6 +41,18 @@ pub fn mul_rot_y<D: Real>(r: &Matrix3<D>, s: D, co: D) -> Matrix3<D> {
     out
 }
 
+/// `ROTx(a)^T v` given `sin a`, `cos a`: `v` in the axes of a frame turned by `ROTx(a)`.
+#[inline]
+pub fn rot_x_transpose_mul<D: Real>(s: D, co: D, v: &Vector3<D>) -> Vector3<D> {
+    Vector3::new(v.x, co * v.y + s * v.z, co * v.z - s * v.y)
+}
+
+/// `ROTy(a)^T v` given `sin a`, `cos a`.
+#[inline]
+pub fn rot_y_transpose_mul<D: Real>(s: D, co: D, v: &Vector3<D>) -> Vector3<D> {
+    Vector3::new(co * v.x - s * v.z, v.y, s * v.x + co * v.z)
+}
+
 /// `ROTx(a)` from `docs/model.md` section 1.
 #[inline]
 pub fn rot_x<D: Real>(a: D) -> Matrix3<D> {
@@ -75,5 +87,7 @@ mod tests {
         assert!((ry - expect_y).norm() < 1e-15);
         let w = Vector3::new(0.3, -1.2, 2.0);
         assert!((vee(&w.cross_matrix()) - w).norm() < 1e-15);
+        assert!((rot_x_transpose_mul(s, co, &w) - expect_x.transpose() * w).norm() < 1e-15);
+        assert!((rot_y_transpose_mul(s, co, &w) - expect_y.transpose() * w).norm() < 1e-15);
     }
 }
