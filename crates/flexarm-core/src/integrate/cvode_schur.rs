@@ -256,10 +256,13 @@ unsafe extern "C" fn last_flag(s: sun::SUNLinearSolver) -> sun::sunindextype {
     sun::sunindextype::from(content(s).last)
 }
 
+/// The storage of [`Content`]: both factors, `N21`, `C` and the scratch vector (reals); the
+/// row swaps of both factors (integers, two per swap).
 unsafe extern "C" fn space(s: sun::SUNLinearSolver, real: *mut c_long, int: *mut c_long) -> c_int {
     let n = content(s).n as c_long;
-    *real = n * n + 2 * n;
-    *int = n;
+    let m = n / 2;
+    *real = n * n + 2 * m * m + m + n;
+    *int = 2 * (n + m);
     0
 }
 
