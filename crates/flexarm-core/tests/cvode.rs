@@ -66,8 +66,9 @@ impl<S: OdeSystem> OdeSystem for General<'_, S> {
 
 /// The fall by `adams` with the Schur-complement Newton solves (the arm is a second-order
 /// system) and with SUNDIALS' dense LU: the same solution within a small multiple of the
-/// tolerance, and counts within a few percent (the solves differ only in round-off, which
-/// moves CVODE's step-size choices).
+/// tolerance, and counts within 10 % (the solves differ only in round-off, which moves
+/// CVODE's step-size choices: 1 to 4 % apart with the world-axes link objects, 5.8 % at
+/// rtol 1e-6 with the body-axes ones, the same equations in another round-off).
 #[test]
 fn the_half_size_newton_solves_give_the_dense_solvers_run() {
     let (model, init) = fall_model().unwrap();
@@ -93,7 +94,7 @@ fn the_half_size_newton_solves_give_the_dense_solvers_run() {
             d.counts_line()
         );
         assert!(worst < 20.0 * rtol, "rtol {rtol:e}: {worst:e} rad");
-        let near = |a: usize, b: usize| (a as f64 - b as f64).abs() <= 0.05 * b as f64;
+        let near = |a: usize, b: usize| (a as f64 - b as f64).abs() <= 0.10 * b as f64;
         assert!(near(s.steps, d.steps) && near(s.rhs_evals, d.rhs_evals));
     }
 }

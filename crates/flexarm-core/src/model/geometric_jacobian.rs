@@ -12,19 +12,25 @@
 //! keeps the zeros of the local axes that `F^T s_k` would fill). The bending
 //! coordinates d_ik also translate what follows: h_ik by `R_i e_z` and the link tip by
 //! `phi_ik(l_i) R_i e_z`. Column j of the Jacobian sums these with the weights
-//! `d alpha_k / d q_j`. `jacobians.rs` computes the same columns by dual numbers; a
-//! unit test checks that the two agree.
+//! `d alpha_k / d q_j`. The link objects' columns are given in their link's body axes:
+//! a vector `R_i b` moves by `R_i (Omega_j x b)` (Omega_j the link frame's body rate per
+//! unit q_j), so its body column `Omega_j x b` keeps the zeros of `b` (`b = e_y` for the
+//! axis, `d e_z` for a bending vector), and only link 2's origin (p1) is turned from world
+//! axes. `jacobians.rs` computes the same columns by dual numbers; a unit test checks that
+//! the two agree.
 
 use nalgebra::Vector3;
 
 use super::jacobians::PoseTangent;
 use super::kinematics::{
-    Geometry, Pose, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, MAX_OBJECTS,
+    Geometry, Pose, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, LINK_FRAMES,
+    MAX_OBJECTS,
 };
 use super::scalar::{c, rot_x_transpose_mul, rot_y_transpose_mul, Real};
 
 impl Geometry {
-    /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j.
+    /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j (the link
+    /// objects' in their link's body axes, see [`PoseTangent::objects`]).
     pub fn pose_columns<S: Real>(&self, pose: &Pose<S>, q: &[S], cols: &mut [PoseTangent<S>]) {
         let [r1, _, r2, _] = &pose.frames;
         let p1 = pose.tips[0];
@@ -49,29 +55,28 @@ impl Geometry {
                 moment[k + 1] = moment[k] + (axes[k] * c::<S>(da[k])).cross(&pivots[k]);
             }
             let point = |depth: usize, p: &Vector3<S>| w[depth].cross(p) - moment[depth];
-            // Every used slot is written (the rotation part first), so the columns need no
-            // clearing between evaluations.
-            // Link 1: carried by rotation 0 only.
-            col.objects[0][0] = Vector3::zeros();
-            for a in 1..self.object_count(0) {
-                col.objects[0][a] = w[1].cross(&pose.objects[0][a]);
-            }
-            // Link 2: its origin is p1; its vectors are carried by rotations 0..3.
-            for a in 1..self.object_count(1) {
-                col.objects[1][a] = w[4].cross(&pose.objects[1][a]);
-            }
-            // Translations by the bending coordinates (and, with stiffening, the change of
-            // the foreshortening objects d_j d_k g and of the tip along the link axis).
-            let shift1 =
-                self.bending_shift(0, j, q, &ez1, &pose.objects[0][1], &mut col.objects[0]);
-            let shift2 =
-                self.bending_shift(1, j, q, &ez2, &pose.objects[1][1], &mut col.objects[1]);
-            col.objects[1][0] = point(1, &p1) + shift1;
-            col.payload = point(6, &pose.payload) + shift1 + shift2;
             let body = body_rates(&pose.trig, &da.map(c::<S>));
             for (f, depth) in frame_depth {
                 col.omega[f] = body[depth];
             }
+            // The links' vectors in body axes turn at Omega_j: `R_i^T (w x R_i b) = Omega_j x b`.
+            // Every used slot is written (the rotation part first), so the columns need no
+            // clearing between evaluations.
+            for (l, f) in LINK_FRAMES.into_iter().enumerate() {
+                for a in 1..self.object_count(l) {
+                    col.objects[l][a] = col.omega[f].cross(&pose.local[l][a]);
+                }
+            }
+            // Translations by the bending coordinates (and, with stiffening, the change of
+            // the foreshortening objects d_j d_k g and of the tip along the link axis).
+            let shift1 =
+                self.bending_shift(0, j, q, (&ez1, &pose.objects[0][1]), &mut col.objects[0]);
+            let shift2 =
+                self.bending_shift(1, j, q, (&ez2, &pose.objects[1][1]), &mut col.objects[1]);
+            // Link 1's origin is fixed; link 2's is p1, carried by rotation 0.
+            col.objects[0][0] = Vector3::zeros();
+            col.objects[1][0] = r2.tr_mul(&(point(1, &p1) + shift1));
+            col.payload = point(6, &pose.payload) + shift1 + shift2;
         }
     }
 
@@ -91,15 +96,15 @@ impl Geometry {
     }
 
     /// What bending coordinate `j` (if it is one of link `link`'s) does to that link's
-    /// objects (added to `objects`: `R_i e_z` on its bending vector, `d(d_j d_k)/dq_j g`
-    /// on its foreshortening objects) and the translation of the link's tip (returned).
+    /// objects in body axes (added to `objects`: `e_z` on its bending vector,
+    /// `d(d_j d_k)/dq_j e_y` on its foreshortening objects) and to the link's tip in world
+    /// axes (returned; `(ez, axis)` are the link's `R_i e_z` and `g_i`).
     fn bending_shift<S: Real>(
         &self,
         link: usize,
         j: usize,
         q: &[S],
-        ez: &Vector3<S>,
-        axis: &Vector3<S>,
+        (ez, axis): (&Vector3<S>, &Vector3<S>),
         objects: &mut [Vector3<S>; MAX_OBJECTS],
     ) -> Vector3<S> {
         let lay = &self.layout;
@@ -109,11 +114,11 @@ impl Geometry {
             if lay.bend(link, m) != j {
                 continue;
             }
-            objects[2 + m] += *ez;
+            objects[2 + m].z += S::one();
             shift = ez * c::<S>(self.bend_tip[link][m]);
             for p in 0..self.pair_count(link) {
                 let rate = self.pair_rate(link, p, m, q);
-                objects[2 + nb + p] += axis * rate;
+                objects[2 + nb + p].y += rate;
                 shift += axis * (rate * self.foreshortening.tip[link][p]);
             }
         }

@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::PoseTangent;
-use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2};
+use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, LINK_FRAMES};
 use super::mass_bias::Terms;
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
@@ -72,31 +72,41 @@ pub(crate) fn inverse_dynamics_at<S: Real>(
         *r = S::zero();
     }
 
-    // Link translation: r_j += sum_a x_a,j . (sum_b G_ab xddot_b) + g sum_a G_0a x_a,j.z
-    for l in 0..2 {
+    // Link translation, in the link's body axes (`mass_bias.rs`):
+    // r_j += sum_a x_a,j . y_a, y_a = sum_b G_ab xddot_b + g G_a0 e_Z (gravity as the
+    // acceleration g e_Z of every point).
+    for (l, f) in LINK_FRAMES.into_iter().enumerate() {
         let na = geo.object_count(l);
         let gram = &md.link_gram[l];
+        let up = motion.pose.frames[f].row(2).transpose();
         let mut y = [Vector3::<S>::zeros(); super::kinematics::MAX_OBJECTS];
         for a in 0..na {
+            y[a] = up * c::<S>(gravity * gram[a][0]);
             for b in 0..na {
                 y[a] += acc.objects[l][b] * c::<S>(gram[a][b]);
             }
         }
         for j in Bits(support.links[l]) {
             let mut s = S::zero();
-            let mut grav = S::zero();
-            for (a, (x, ya)) in cols[j].objects[l][..na].iter().zip(&y[..na]).enumerate() {
+            for (x, ya) in cols[j].objects[l][..na].iter().zip(&y[..na]) {
                 s += x.dot(ya);
-                grav += x.z * gram[0][a];
             }
-            out[j] += s + grav * g;
+            out[j] += s;
         }
     }
 
-    // Point masses: housing at p1 (origin of link 2) and payload CG.
-    for (mass, point, ddot, mask) in [
-        (md.housing_mass, 0, acc.objects[1][0], support.links[0]),
-        (md.payload_mass, 1, acc.payload, support.payload),
+    // Point masses: housing at p1 (origin of link 2, in its body axes) and payload CG
+    // (world axes), each with the vertical in its axes.
+    let up2 = motion.pose.frames[FRAME_LINK2].row(2).transpose();
+    for (mass, point, ddot, mask, up) in [
+        (md.housing_mass, 0, acc.objects[1][0], support.links[0], up2),
+        (
+            md.payload_mass,
+            1,
+            acc.payload,
+            support.payload,
+            Vector3::z(),
+        ),
     ] {
         for j in Bits(mask) {
             let x = if point == 0 {
@@ -104,7 +114,7 @@ pub(crate) fn inverse_dynamics_at<S: Real>(
             } else {
                 cols[j].payload
             };
-            out[j] += (x.dot(&ddot) + x.z * g) * mass;
+            out[j] += (x.dot(&ddot) + x.dot(&up) * g) * mass;
         }
     }
 

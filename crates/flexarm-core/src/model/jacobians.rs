@@ -15,13 +15,16 @@
 use nalgebra::{Matrix3, Vector3};
 use num_dual::{Dual, Dual2};
 
-use super::kinematics::{Geometry, Pose, MAX_OBJECTS};
+use super::kinematics::{Geometry, Pose, LINK_FRAMES, MAX_OBJECTS};
 use super::scalar::{vee, Real};
 
 /// Derivatives of the pose along one direction: linear and body angular parts.
 #[derive(Clone, Copy, Debug)]
 pub struct PoseTangent<S: Real> {
-    /// Derivative of each link object (m per unit of the direction).
+    /// Derivative of each link object in its link's body axes R_i, `R_i^T dx_a` (m per unit
+    /// of the direction). The link's Gram forms take dot products of them (`mass_bias.rs`),
+    /// which are those of the world vectors, and a turning vector's body derivative
+    /// `Omega x b` keeps the zeros of its body components `b`.
     pub objects: [[Vector3<S>; MAX_OBJECTS]; 2],
     /// Body-frame angular derivative of each frame (rad per unit of the direction).
     pub omega: [Vector3<S>; 4],
@@ -92,9 +95,10 @@ impl Geometry {
         }
         let p = self.pose_with_trig(&buf[..q.len()], &dtrig);
         let mut t = PoseTangent::zero();
-        for l in 0..2 {
+        for (l, f) in LINK_FRAMES.into_iter().enumerate() {
+            let r = p.frames[f].map(|x| x.re);
             for a in 0..self.object_count(l) {
-                t.objects[l][a] = p.objects[l][a].map(|x| x.eps);
+                t.objects[l][a] = r.tr_mul(&p.objects[l][a].map(|x| x.eps));
             }
         }
         for (f, frame) in p.frames.iter().enumerate() {
@@ -175,12 +179,14 @@ impl Geometry {
         } = out;
         pose.tips = [re(&p.tips[0]), re(&p.tips[1])];
         pose.payload = re(&p.payload);
-        for l in 0..2 {
+        for (l, f) in LINK_FRAMES.into_iter().enumerate() {
+            let r = p.frames[f].map(|x| x.re);
             for a in 0..self.object_count(l) {
                 let o = &p.objects[l][a];
                 pose.objects[l][a] = re(o);
-                vel.objects[l][a] = o.map(|x| x.v1);
-                bias.objects[l][a] = o.map(|x| x.v2);
+                pose.local[l][a] = re(&p.local[l][a]);
+                vel.objects[l][a] = r.tr_mul(&o.map(|x| x.v1));
+                bias.objects[l][a] = r.tr_mul(&o.map(|x| x.v2));
             }
         }
         for (f, frame) in p.frames.iter().enumerate() {

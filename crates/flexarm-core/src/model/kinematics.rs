@@ -39,6 +39,8 @@ pub const FRAME_HOUSING: usize = 1;
 pub const FRAME_LINK2: usize = 2;
 /// Index of the end-effector frame R3 (tip frame of link 2).
 pub const FRAME_PAYLOAD: usize = 3;
+/// Each link's body frame: `[FRAME_LINK1, FRAME_LINK2]`.
+pub const LINK_FRAMES: [usize; 2] = [FRAME_LINK1, FRAME_LINK2];
 /// Number of link objects per link at most: origin, axis, one per bending mode and,
 /// with geometric stiffening, one per product of two bending coordinates.
 pub const MAX_OBJECTS: usize = 2 + MAX_MODES_PER_FIELD + MAX_PAIRS;
@@ -73,6 +75,10 @@ pub struct Pose<D: Real> {
     /// Per link: `[o_i, g_i, h_i1, .., h_iK, f_i1, .., f_iP]` (m; the `f` only with
     /// geometric stiffening); unused slots are zero.
     pub objects: [[Vector3<D>; MAX_OBJECTS]; 2],
+    /// Per link, the same vectors in the link's body axes R_i, `R_i^T x_a`:
+    /// `[0, e_y, d_i1 e_z, .., d_ij d_ik e_y, ..]` (m; the origin's slot holds 0). The
+    /// body-frame columns and rates turn them (`geometric_jacobian.rs`, `rates.rs`).
+    pub local: [[Vector3<D>; MAX_OBJECTS]; 2],
     /// Link tips p1, p2 (m).
     pub tips: [Vector3<D>; 2],
     /// Payload centre of gravity pc (m).
@@ -88,6 +94,7 @@ impl<D: Real> Pose<D> {
         Self {
             frames: [Matrix3::zeros(); 4],
             objects: [[z; MAX_OBJECTS]; 2],
+            local: [[z; MAX_OBJECTS]; 2],
             tips: [z; 2],
             payload: z,
             trig: [(D::zero(), D::zero()); 6],
@@ -201,6 +208,10 @@ impl Geometry {
         let rt1 = mul_rot_y(&mul_rot_x(&r1, trig[1].0, trig[1].1), trig[2].0, trig[2].1);
         let r2 = mul_rot_x(&rt1, trig[3].0, trig[3].1);
         let p2 = self.link_objects(1, q, &r2, p1, &mut out.objects[1]);
+        let one = Matrix3::identity();
+        for (l, local) in out.local.iter_mut().enumerate() {
+            self.link_objects(l, q, &one, zero, local);
+        }
         let r3 = mul_rot_y(&mul_rot_x(&r2, trig[4].0, trig[4].1), trig[5].0, trig[5].1);
         let e = Vector3::new(
             c::<D>(self.payload_offset[0]),

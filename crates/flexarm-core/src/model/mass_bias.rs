@@ -14,6 +14,10 @@
 //!   rigid body of inertia rhoIp dy about the link axis, and Euler's equations
 //!   for it integrate to the modal form used below.
 //!
+//! The link objects' columns and accelerations come in their link's body axes
+//! ([`PoseTangent::objects`]), where a turning vector keeps the zeros of its body
+//! components; the dot products are those of the world vectors.
+//!
 //! The derivatives of the kinematics are exact (dual numbers), so M and h are
 //! the exact Lagrange terms; the tests check them against the Hessian of the
 //! Lagrangian and the textbook rigid two-link equations.
@@ -22,7 +26,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::inertia::{ElasticData, MassData};
 use super::jacobians::{PoseRates, PoseTangent};
-use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, MAX_OBJECTS};
+use super::kinematics::{Geometry, FRAME_LINK1, FRAME_LINK2, LINK_FRAMES, MAX_OBJECTS};
 use super::scalar::{c, Real};
 use super::spec::MAX_MODES_PER_FIELD;
 use super::support::{up_to, Bits, Mask};
@@ -134,17 +138,19 @@ fn assemble<S: Real>(
     let support = geo.support();
 
     // Link translation: constant Gram form over the link objects, over the columns
-    // that move the link (the others are zero).
-    for l in 0..2 {
+    // that move the link (the others are zero), in the link's body axes (the dot products
+    // are those of the world vectors; the body columns keep more zeros). Gravity:
+    // `g sum_a G_0a x_a,j . e_Z`, with `e_Z` in body axes.
+    for (l, f) in LINK_FRAMES.into_iter().enumerate() {
         let na = geo.object_count(l);
         let gram = &md.link_gram[l];
         let bias = &rates.bias.objects[l][..na];
+        let up = rates.pose.frames[f].row(2).transpose();
         let mask = support.links[l];
         for j in Bits(mask) {
             let x = &t.cols[j].objects[l][..na];
             let wj = &mut t.weighted[j][..na];
             let mut cor = S::zero();
-            let mut grav = S::zero();
             for (a, (w, row)) in wj.iter_mut().zip(gram).enumerate() {
                 let mut y = Vector3::zeros();
                 for (xb, gab) in x.iter().zip(&row[..na]) {
@@ -152,10 +158,9 @@ fn assemble<S: Real>(
                 }
                 *w = y;
                 cor += y.dot(&bias[a]);
-                grav += x[a].z * gram[0][a];
             }
             t.coriolis[j] += cor;
-            t.gravity[j] += grav * g;
+            t.gravity[j] += wj[0].dot(&up) * g;
         }
         if !with_mass {
             continue;
@@ -173,17 +178,28 @@ fn assemble<S: Real>(
         }
     }
 
-    // Point masses: housing at p1 (= origin of link 2, moved like link 1) and payload CG.
-    let points: [(f64, PointOf<S>, Mask); 2] = [
-        (md.housing_mass, |p| p.objects[1][0], support.links[0]),
-        (md.payload_mass, |p| p.payload, support.payload),
+    // Point masses: housing at p1 (= origin of link 2, moved like link 1; in link 2's body
+    // axes) and payload CG (world axes), each with the vertical in its axes.
+    let points: [(f64, PointOf<S>, Mask, Vector3<S>); 2] = [
+        (
+            md.housing_mass,
+            |p| p.objects[1][0],
+            support.links[0],
+            rates.pose.frames[FRAME_LINK2].row(2).transpose(),
+        ),
+        (
+            md.payload_mass,
+            |p| p.payload,
+            support.payload,
+            Vector3::z(),
+        ),
     ];
-    for (mass, get, mask) in points {
+    for (mass, get, mask, up) in points {
         let acc = get(&rates.bias);
         for j in Bits(mask) {
             let xj = get(&t.cols[j]);
             t.coriolis[j] += xj.dot(&acc) * mass;
-            t.gravity[j] += xj.z * (g * mass);
+            t.gravity[j] += xj.dot(&up) * (g * mass);
             if !with_mass {
                 continue;
             }

@@ -9,19 +9,24 @@
 //! frame F has the body rate `F^T W` and bias `F^T A` (the `W x W` part of `Rddot` is
 //! symmetric and drops out); both are formed down the chain in body axes, one elementary
 //! rotation per step (`geometric_jacobian.rs`, `body_rates` and `body_bias`), which costs
-//! fewer operations than the products with `F^T`. A vector v carried by the frame moves by
-//! `vdot = W x v`, `vddot = A x v + W x vdot`; the bending vectors `h = d R e_z` and the
-//! foreshortening objects `f = d_j d_k g` add the product rule in their coordinates; a link tip (the
-//! next link's origin) is the fixed linear combination of its link's objects that
-//! `kinematics.rs` builds it from. `jacobians.rs` computes the same rates by second-order
+//! fewer operations than the products with `F^T`. The link objects' rates are given in their
+//! link's body axes R (as their pose columns, `geometric_jacobian.rs`): a vector with body
+//! components b carried by the frame has the body-axes rate `Omega x b` and bias
+//! `Omegadot x b + Omega x (Omega x b)` (Omega, Omegadot the frame's body rate and bias);
+//! the bending vectors `h = d R e_z` and the foreshortening objects `f = d_j d_k g` add the
+//! product rule in their coordinates; a link tip (the next link's origin) is the fixed
+//! linear combination of its link's objects that `kinematics.rs` builds it from, turned
+//! into world axes (`R v`) for the payload and then into link 2's axes (`R2^T v`). `jacobians.rs` computes the same rates by second-order
 //! dual numbers; a unit test checks that the two agree.
 
 use nalgebra::Vector3;
 
 use super::foreshortening::slope_pairs_fixed;
 use super::geometric_jacobian::{body_bias, body_rates};
-use super::jacobians::{PoseRates, PoseTangent};
-use super::kinematics::{Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD};
+use super::jacobians::PoseRates;
+use super::kinematics::{
+    Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, LINK_FRAMES, MAX_OBJECTS,
+};
 use super::scalar::{c, Real};
 
 /// Rate and bias acceleration of one vector.
@@ -74,33 +79,57 @@ impl Geometry {
             vel.omega[f] = wb[depth];
             bias.omega[f] = ab[depth];
         }
-        let origin2 = self.link_rates(0, q, qd, (&w[1], &a[1]), None, pose, vel, bias);
-        let tip2 = self.link_rates(1, q, qd, (&w[4], &a[4]), Some(origin2), pose, vel, bias);
+        // Each link's objects in its body axes, turning at the frame's body rate and bias;
+        // its origin's motion (link 1's tip) turned into them, its tip's turned back.
+        let fixed = Motion {
+            rate: Vector3::zeros(),
+            acc: Vector3::zeros(),
+        };
+        let mut origin = fixed;
+        for (l, f) in LINK_FRAMES.into_iter().enumerate() {
+            let r = &pose.frames[f];
+            let local = if l == 0 {
+                fixed
+            } else {
+                Motion {
+                    rate: r.tr_mul(&origin.rate),
+                    acc: r.tr_mul(&origin.acc),
+                }
+            };
+            let turn = (vel.omega[f], bias.omega[f]);
+            let out = (&mut vel.objects[l], &mut bias.objects[l]);
+            let tip = self.link_rates(l, q, qd, turn, local, out);
+            origin = Motion {
+                rate: r * tip.rate,
+                acc: r * tip.acc,
+            };
+        }
         // Payload CG: p2 + R3 e, with R3 e turning at W_6.
         let r = pose.payload - pose.tips[1];
         let rate = w[6].cross(&r);
-        vel.payload = tip2.rate + rate;
-        bias.payload = tip2.acc + a[6].cross(&r) + w[6].cross(&rate);
+        vel.payload = origin.rate + rate;
+        bias.payload = origin.acc + a[6].cross(&r) + w[6].cross(&rate);
     }
 
-    /// Rates and bias accelerations of link `l`'s objects (frame turning at `wa` = (W, A));
-    /// `origin` is the motion of the link's origin (link 1's tip), `None` for the fixed
-    /// origin of link 1. Returns the motion of the link's tip.
-    #[allow(clippy::too_many_arguments)]
+    /// Rates and bias accelerations of link `l`'s objects in its body axes into `(vel,
+    /// bias)`: the frame turning at `(w, a)` (body rate and bias acceleration), `origin` the
+    /// motion of the link's origin in those axes (the objects' body components are
+    /// [`Pose::local`](super::kinematics::Pose::local): `e_y`, `d e_z`, `d_j d_k e_y`).
+    /// Returns the motion of the link's tip in the same axes.
     fn link_rates<S: Real>(
         &self,
         l: usize,
         q: &[S],
         qd: &[S],
-        (w, a): (&Vector3<S>, &Vector3<S>),
-        origin: Option<Motion<S>>,
-        pose: &super::kinematics::Pose<S>,
-        vel: &mut PoseTangent<S>,
-        bias: &mut PoseTangent<S>,
+        (w, a): (Vector3<S>, Vector3<S>),
+        origin: Motion<S>,
+        (vel, bias): (
+            &mut [Vector3<S>; MAX_OBJECTS],
+            &mut [Vector3<S>; MAX_OBJECTS],
+        ),
     ) -> Motion<S> {
         let lay = &self.layout;
         let nb = lay.bending[l];
-        let objects = &pose.objects[l];
         let carried = |v: &Vector3<S>| {
             let rate = w.cross(v);
             Motion {
@@ -108,14 +137,9 @@ impl Geometry {
                 acc: a.cross(v) + w.cross(&rate),
             }
         };
-        let zero = Vector3::zeros();
-        let o = origin.unwrap_or(Motion {
-            rate: zero,
-            acc: zero,
-        });
-        let g = carried(&objects[1]);
-        let frame = if l == 0 { FRAME_LINK1 } else { FRAME_LINK2 };
-        let ez_now = pose.frames[frame].column(2).into_owned();
+        let o = origin;
+        let (axis, ez_now) = (Vector3::y(), Vector3::z());
+        let g = carried(&axis);
         let ez = carried(&ez_now);
         let mut tip = Motion {
             rate: o.rate + g.rate * c::<S>(self.length[l]),
@@ -123,16 +147,16 @@ impl Geometry {
         };
         let two = c::<S>(2.0);
         for (b, obj) in [o, g].into_iter().enumerate() {
-            vel.objects[l][b] = obj.rate;
-            bias.objects[l][b] = obj.acc;
+            vel[b] = obj.rate;
+            bias[b] = obj.acc;
         }
         for k in 0..nb {
             let (d, dd) = (q[lay.bend(l, k)], qd[lay.bend(l, k)]);
             // h = d ez: hdot = ddot ez + d ezdot, hddot = 2 ddot ezdot + d ezddot.
             let rate = ez_now * dd + ez.rate * d;
             let acc = ez.rate * (two * dd) + ez.acc * d;
-            vel.objects[l][2 + k] = rate;
-            bias.objects[l][2 + k] = acc;
+            vel[2 + k] = rate;
+            bias[2 + k] = acc;
             let phi = c::<S>(self.bend_tip[l][k]);
             tip.rate += rate * phi;
             tip.acc += acc * phi;
@@ -143,10 +167,10 @@ impl Geometry {
             let (vj, vk) = (qd[lay.bend(l, j)], qd[lay.bend(l, k)]);
             // f = P g with P = d_j d_k: fdot = Pdot g + P gdot, fddot = Pddot g + 2 Pdot gdot + P gddot.
             let (pp, pdot, pddot) = (dj * dk, vj * dk + dj * vk, two * vj * vk);
-            let rate = objects[1] * pdot + g.rate * pp;
-            let acc = objects[1] * pddot + g.rate * (two * pdot) + g.acc * pp;
-            vel.objects[l][2 + nb + p] = rate;
-            bias.objects[l][2 + nb + p] = acc;
+            let rate = axis * pdot + g.rate * pp;
+            let acc = axis * pddot + g.rate * (two * pdot) + g.acc * pp;
+            vel[2 + nb + p] = rate;
+            bias[2 + nb + p] = acc;
             let cp = c::<S>(self.foreshortening.tip[l][p]);
             tip.rate += rate * cp;
             tip.acc += acc * cp;
