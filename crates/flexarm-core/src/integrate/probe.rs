@@ -174,10 +174,11 @@ pub struct ProbeWindow<'p> {
     pub pace: &'p [(f64, f64)],
     /// See `pace`.
     pub pace_allowance: f64,
-    /// With step marks: when the work the window's rate predicts for the whole span is at
-    /// most `run_on_short` times the work spent so far (a short run, where probing others
-    /// costs more than it can save), the run goes on to the end, rated on the window.
-    /// 0: never.
+    /// With step marks: when the work the window's rate predicts for the whole span, or
+    /// the run's mean pace since the start does (a window on a slow stretch, e.g. steps cut
+    /// after a failed Newton iteration), is at most `run_on_short` times the work spent so
+    /// far (a short run, where probing others costs more than it can save), the run goes
+    /// on to the end, rated on the window. 0: never.
     pub run_on_short: f64,
     /// The leader's work taken at any time is at least this (RHS evaluations): a leader
     /// that starts cheap and slows later does not drop a candidate on its start-up.
@@ -201,6 +202,22 @@ impl ProbeWindow<'static> {
             run_on_short: 0.0,
         }
     }
+}
+
+/// Whether a run over `span` (s) whose window went from `(t1, w1)` to `(t, w)` (time, counted
+/// work) is short: the whole span at the window's rate, or at the mean pace since the start
+/// (the better guess when the window caught a slow stretch), costs at most `factor` times
+/// the work `w` spent so far ([`ProbeWindow::run_on_short`]).
+pub(crate) fn short_run(
+    span: [f64; 2],
+    (t1, w1): (f64, f64),
+    (t, w): (f64, f64),
+    factor: f64,
+) -> bool {
+    let len = span[1] - span[0];
+    let at_window = len * (w - w1) / (t - t1);
+    let at_mean = len * w / (t - span[0]);
+    at_window.min(at_mean) <= factor * w
 }
 
 /// The leader's work (RHS evaluations) at time `t` (s) from its `(time, work)` profile:
@@ -298,12 +315,13 @@ pub fn probe_one_into<S: OdeSystem + ?Sized>(
         };
         if let (true, Some((t1, w1))) = (done, first) {
             let predicted = len * (w - w1) / (t - t1);
+            let short = short_run(span, (t1, w1), (t, w), window.run_on_short);
             match end {
                 Mark::Steps(n) if t > t1 && 2.0 * (w - w1) <= window.grow_share * predicted => {
                     first = Some((t, w));
                     end = Mark::Steps(2 * n);
                 }
-                Mark::Steps(_) if t > t1 && predicted <= window.run_on_short * w => {
+                Mark::Steps(_) if t > t1 && short => {
                     rated = Some((t1, w1, t, w));
                     return ControlFlow::Continue(());
                 }

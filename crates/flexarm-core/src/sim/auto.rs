@@ -67,10 +67,13 @@ pub const AUTO_EXPLICIT_FIRST: f64 = 15.0;
 /// (`examples/probe_cases.rs` prints it); the geometric middle of the gap, rounded.
 pub const AUTO_STIFF_FIRST: f64 = 300.0;
 
-/// When the first candidate's window rate predicts a whole run of at most this many times
-/// its probe work so far, the run is short: probing the others costs two to three times the
-/// first probe (the benchmark set), more than they can save, so the first candidate runs
-/// on to the end and is used.
+/// When the first candidate's window rate, or its mean pace since t0, predicts a whole run
+/// of at most this many times its probe work so far, the run is short: probing the others
+/// costs two to three times the first probe (the benchmark set), more than they can save,
+/// so the first candidate runs on to the end and is used. (The mean pace is the better
+/// guess when the window caught a slow stretch: on the x1000 stiffness move, `esdirk34`'s
+/// window after a failed Newton iteration predicted 77 x its probe work, its mean pace
+/// 2.3 x; `integrate::tests::probe`.)
 pub const AUTO_SHORT_RUN: f64 = 30.0;
 
 /// The candidates `auto` probes for a run from `q0` at `rtol`, in the order probed (the

@@ -154,3 +154,19 @@ fn a_run_on_probe_is_the_whole_run_rated_on_its_window_and_a_pace_drops_early() 
     assert!(dropped.over_budget && dropped.rate.is_none(), "{dropped:?}");
     assert!(dropped.profile.len() < 40, "{}", dropped.profile.len());
 }
+
+/// The short-run rule on the numbers of the x1000 stiffness move's `esdirk34` probe
+/// (`examples/probe_cases.rs`): its window caught the slow stretch after a failed Newton
+/// iteration at 0.63 s (1 292 work for 8.6 ms), which predicts 2.3e5 for the 1.5-s run,
+/// 77 x the probe's work; at its mean pace since t0 (2 918 work for 0.64 s) the run is
+/// 6 800, 2.3 x. The run is short on the second guess, and neither guess makes a long run
+/// short: the fall's `adams` window (555 work for 15.6 ms, 1 101 in all at 26.9 ms of 2 s).
+#[test]
+fn a_window_on_a_slow_stretch_does_not_make_a_short_run_long() {
+    use crate::integrate::probe::short_run;
+    let (first, now) = ((0.6315, 2918.0 - 1292.0), (0.6401, 2918.0));
+    assert!(short_run([0.0, 1.5], first, now, 30.0));
+    assert!(!short_run([0.0, 1.5], first, now, 2.0));
+    let (first, now) = ((0.01131, 1101.0 - 555.0), (0.02690, 1101.0));
+    assert!(!short_run([0.0, 2.0], first, now, 30.0));
+}
