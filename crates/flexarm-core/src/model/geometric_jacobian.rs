@@ -22,11 +22,8 @@
 use nalgebra::Vector3;
 
 use super::jacobians::PoseTangent;
-use super::kinematics::{
-    Geometry, Pose, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, LINK_FRAMES,
-    MAX_OBJECTS,
-};
-use super::scalar::{c, rot_x_transpose_mul, rot_y_transpose_mul, Real};
+use super::kinematics::{Geometry, Pose, CHAIN, FRAME_DEPTH, LINK_FRAMES, MAX_OBJECTS};
+use super::scalar::{c, Real};
 
 impl Geometry {
     /// Fills `cols[j]` (j < dof) with the derivative of the pose along q_j (the link
@@ -35,12 +32,6 @@ impl Geometry {
         let [r1, _, r2, _] = &pose.frames;
         let p1 = pose.tips[0];
         let (axes, pivots) = self.chain_axes(pose);
-        let frame_depth = [
-            (FRAME_LINK1, 1),
-            (FRAME_HOUSING, 3),
-            (FRAME_LINK2, 4),
-            (FRAME_PAYLOAD, 6),
-        ];
         let (ez1, ez2) = (r1.column(2).into_owned(), r2.column(2).into_owned());
         for (j, col) in cols.iter_mut().enumerate() {
             let da = self.angle_gradient(j);
@@ -56,8 +47,8 @@ impl Geometry {
             }
             let point = |depth: usize, p: &Vector3<S>| w[depth].cross(p) - moment[depth];
             let body = body_rates(&pose.trig, &da.map(c::<S>));
-            for (f, depth) in frame_depth {
-                col.omega[f] = body[depth];
+            for (omega, depth) in col.omega.iter_mut().zip(FRAME_DEPTH) {
+                *omega = body[depth];
             }
             // The links' vectors in body axes turn at Omega_j: `R_i^T (w x R_i b) = Omega_j x b`.
             // Every used slot is written (the rotation part first), so the columns need no
@@ -80,18 +71,18 @@ impl Geometry {
         }
     }
 
-    /// The spatial axes `s_k` and pivots `c_k` of the six chain rotations at `pose`.
+    /// The spatial axes `s_k` and pivots `c_k` of the six chain rotations at `pose`. Axis
+    /// `s_k` is the local axis of rotation k in the frame it starts from, which is also the
+    /// frame it ends in: whichever of the two [`Pose::frames`] holds.
     pub(crate) fn chain_axes<S: Real>(&self, pose: &Pose<S>) -> ([Vector3<S>; 6], [Vector3<S>; 6]) {
-        let [r1, rt1, r2, r3] = &pose.frames;
+        let stored = |depth: usize| FRAME_DEPTH.iter().position(|&d| d == depth);
+        let axes = std::array::from_fn(|k| {
+            let f = stored(k + 1)
+                .or(stored(k))
+                .expect("every chain rotation starts or ends a stored frame");
+            pose.frames[f].column(CHAIN[k].column()).into_owned()
+        });
         let [p1, p2] = pose.tips;
-        let axes = [
-            Vector3::x(),
-            r1.column(0).into_owned(),
-            rt1.column(1).into_owned(),
-            r2.column(0).into_owned(),
-            r2.column(0).into_owned(),
-            r3.column(1).into_owned(),
-        ];
         (axes, [Vector3::zeros(), p1, p1, p1, p2, p2])
     }
 
@@ -126,35 +117,13 @@ impl Geometry {
     }
 }
 
-/// The local axis of each chain rotation: 0 for x, 1 for y.
-const LOCAL_AXIS: [usize; 6] = [0, 0, 1, 0, 0, 1];
-
-/// `ROT_k(alpha_k)^T v` for chain rotation k, given `(sin, cos)` of its angle.
-fn unrotate<S: Real>(k: usize, (s, c): (S, S), v: &Vector3<S>) -> Vector3<S> {
-    if LOCAL_AXIS[k] == 0 {
-        rot_x_transpose_mul(s, c, v)
-    } else {
-        rot_y_transpose_mul(s, c, v)
-    }
-}
-
-/// `rate` along the local axis of chain rotation k.
-fn along<S: Real>(k: usize, rate: S) -> Vector3<S> {
-    let z = S::zero();
-    if LOCAL_AXIS[k] == 0 {
-        Vector3::new(rate, z, z)
-    } else {
-        Vector3::new(z, rate, z)
-    }
-}
-
 /// Body-frame angular rates down the chain for the angle rates `ad`: entry `d` is the rate of
 /// the frame after the first `d` rotations in its own axes (`[0, R1, .., R3]` at 1, 3, 4, 6),
 /// by `Omega_{k+1} = ROT_k^T Omega_k + alphadot_k e_k`.
 pub(crate) fn body_rates<S: Real>(trig: &[(S, S); 6], ad: &[S; 6]) -> [Vector3<S>; 7] {
     let mut w = [Vector3::zeros(); 7];
     for k in 0..6 {
-        w[k + 1] = unrotate(k, trig[k], &w[k]) + along(k, ad[k]);
+        w[k + 1] = CHAIN[k].unturn(trig[k], &w[k]) + CHAIN[k].along(ad[k]);
     }
     w
 }
@@ -169,7 +138,7 @@ pub(crate) fn body_bias<S: Real>(
 ) -> [Vector3<S>; 7] {
     let mut a = [Vector3::zeros(); 7];
     for k in 0..6 {
-        a[k + 1] = unrotate(k, trig[k], &a[k]) + w[k + 1].cross(&along(k, ad[k]));
+        a[k + 1] = CHAIN[k].unturn(trig[k], &a[k]) + w[k + 1].cross(&CHAIN[k].along(ad[k]));
     }
     a
 }

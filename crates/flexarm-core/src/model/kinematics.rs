@@ -14,7 +14,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::layout::Layout;
-use super::scalar::{c, mul_rot_x, mul_rot_y, Real};
+use super::scalar::{c, mul_rot_x, mul_rot_y, rot_x_transpose_mul, rot_y_transpose_mul, Real};
 use super::spec::{MAX_MODES_PER_FIELD, MAX_STIFFENING_MODES};
 
 /// Most foreshortening objects per link: `K (K + 1) / 2` for `K =`
@@ -41,6 +41,57 @@ pub const FRAME_LINK2: usize = 2;
 pub const FRAME_PAYLOAD: usize = 3;
 /// Each link's body frame: `[FRAME_LINK1, FRAME_LINK2]`.
 pub const LINK_FRAMES: [usize; 2] = [FRAME_LINK1, FRAME_LINK2];
+
+/// The local axis of an elementary rotation of the chain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Axis {
+    X,
+    Y,
+}
+
+/// The chain's six elementary rotations in order, by the local axis of each; their angles
+/// are [`Geometry::angles`]: theta1, zeta1, eta1(l1), theta2, zeta2, eta2(l2) about x, x, y,
+/// x, x, y (contract section 3). The pose, the pose columns and the rates all follow it.
+pub(crate) const CHAIN: [Axis; 6] = [Axis::X, Axis::X, Axis::Y, Axis::X, Axis::X, Axis::Y];
+
+/// How many of the [`CHAIN`]'s rotations make each frame of [`Pose::frames`]: R1 the first,
+/// Rt1 three, R2 four, R3 all six.
+pub(crate) const FRAME_DEPTH: [usize; 4] = [1, 3, 4, 6];
+
+impl Axis {
+    /// The axis's column in a frame: 0 for x, 1 for y.
+    pub(crate) fn column(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+        }
+    }
+
+    /// `R ROT(a)` given `(sin a, cos a)`.
+    pub(crate) fn turn<D: Real>(self, r: &Matrix3<D>, (s, co): (D, D)) -> Matrix3<D> {
+        match self {
+            Axis::X => mul_rot_x(r, s, co),
+            Axis::Y => mul_rot_y(r, s, co),
+        }
+    }
+
+    /// `ROT(a)^T v` given `(sin a, cos a)`: `v` in the axes of the turned frame.
+    pub(crate) fn unturn<D: Real>(self, (s, co): (D, D), v: &Vector3<D>) -> Vector3<D> {
+        match self {
+            Axis::X => rot_x_transpose_mul(s, co, v),
+            Axis::Y => rot_y_transpose_mul(s, co, v),
+        }
+    }
+
+    /// `rate` times the axis's unit vector.
+    pub(crate) fn along<D: Real>(self, rate: D) -> Vector3<D> {
+        let z = D::zero();
+        match self {
+            Axis::X => Vector3::new(rate, z, z),
+            Axis::Y => Vector3::new(z, rate, z),
+        }
+    }
+}
 /// Number of link objects per link at most: origin, axis, one per bending mode and,
 /// with geometric stiffening, one per product of two bending coordinates.
 pub const MAX_OBJECTS: usize = 2 + MAX_MODES_PER_FIELD + MAX_PAIRS;
@@ -203,23 +254,25 @@ impl Geometry {
     /// `Pose` for many evaluations avoid clearing and copying the fixed-capacity arrays).
     pub fn pose_into<D: Real>(&self, q: &[D], trig: &[(D, D); 6], out: &mut Pose<D>) {
         let zero = Vector3::zeros();
-        let r1 = mul_rot_x(&Matrix3::identity(), trig[0].0, trig[0].1);
-        let p1 = self.link_objects(0, q, &r1, zero, &mut out.objects[0]);
-        let rt1 = mul_rot_y(&mul_rot_x(&r1, trig[1].0, trig[1].1), trig[2].0, trig[2].1);
-        let r2 = mul_rot_x(&rt1, trig[3].0, trig[3].1);
-        let p2 = self.link_objects(1, q, &r2, p1, &mut out.objects[1]);
         let one = Matrix3::identity();
+        // the frame after each number of the chain's rotations
+        let mut turned = [one; 7];
+        for (k, axis) in CHAIN.into_iter().enumerate() {
+            turned[k + 1] = axis.turn(&turned[k], trig[k]);
+        }
+        out.frames = FRAME_DEPTH.map(|depth| turned[depth]);
+        let [r1, _, r2, r3] = out.frames;
+        let p1 = self.link_objects(0, q, &r1, zero, &mut out.objects[0]);
+        let p2 = self.link_objects(1, q, &r2, p1, &mut out.objects[1]);
         for (l, local) in out.local.iter_mut().enumerate() {
             self.link_objects(l, q, &one, zero, local);
         }
-        let r3 = mul_rot_y(&mul_rot_x(&r2, trig[4].0, trig[4].1), trig[5].0, trig[5].1);
         let e = Vector3::new(
             c::<D>(self.payload_offset[0]),
             c::<D>(self.payload_offset[1]),
             c::<D>(self.payload_offset[2]),
         );
         out.payload = p2 + r3 * e;
-        out.frames = [r1, rt1, r2, r3];
         out.tips = [p1, p2];
         out.trig = *trig;
     }

@@ -24,9 +24,7 @@ use nalgebra::Vector3;
 use super::foreshortening::slope_pairs_fixed;
 use super::geometric_jacobian::{body_bias, body_rates};
 use super::jacobians::PoseRates;
-use super::kinematics::{
-    Geometry, FRAME_HOUSING, FRAME_LINK1, FRAME_LINK2, FRAME_PAYLOAD, LINK_FRAMES, MAX_OBJECTS,
-};
+use super::kinematics::{Geometry, FRAME_DEPTH, LINK_FRAMES, MAX_OBJECTS};
 use super::scalar::{c, Real};
 
 /// Rate and bias acceleration of one vector.
@@ -70,12 +68,7 @@ impl Geometry {
         }
         let wb = body_rates(&pose.trig, &ad);
         let ab = body_bias(&pose.trig, &ad, &wb);
-        for (f, depth) in [
-            (FRAME_LINK1, 1),
-            (FRAME_HOUSING, 3),
-            (FRAME_LINK2, 4),
-            (FRAME_PAYLOAD, 6),
-        ] {
+        for (f, depth) in FRAME_DEPTH.into_iter().enumerate() {
             vel.omega[f] = wb[depth];
             bias.omega[f] = ab[depth];
         }
