@@ -18,8 +18,9 @@
 //!   builds an immutable [`model::arm::ArmModel`] once, [`model::kinematics`]
 //!   is the exact kinematics, [`model::geometric_jacobian`],
 //!   [`model::jacobians`] and [`model::rates`] its derivatives (pose columns,
-//!   rates and bias accelerations), [`model::support`] which coordinates move
-//!   each part of the chain, [`model::mass_bias`] the mass
+//!   rates and bias accelerations; the link objects' in their links' body axes,
+//!   where the Gram forms' dot products are cheapest), [`model::support`] which
+//!   coordinates move each part of the chain, [`model::mass_bias`] the mass
 //!   matrix and bias forces from the energies, [`model::dynamics`] forward
 //!   dynamics, energy and the state Jacobian, [`model::linearize`] the
 //!   locked-joint modal analysis and [`model::observe`] the physical outputs.
