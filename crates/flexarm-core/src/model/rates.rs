@@ -14,10 +14,11 @@
 //! components b carried by the frame has the body-axes rate `Omega x b` and bias
 //! `Omegadot x b + Omega x (Omega x b)` (Omega, Omegadot the frame's body rate and bias);
 //! the bending vectors `h = d R e_z` and the foreshortening objects `f = d_j d_k g` add the
-//! product rule in their coordinates; a link tip (the next link's origin) is the fixed
-//! linear combination of its link's objects that `kinematics.rs` builds it from, turned
-//! into world axes (`R v`) for the payload and then into link 2's axes (`R2^T v`). `jacobians.rs` computes the same rates by second-order
-//! dual numbers; a unit test checks that the two agree.
+//! product rule in their coordinates; a link tip is the fixed linear combination of its
+//! link's objects that `kinematics.rs` builds it from, turned into world axes (`R v`): link
+//! 1's tip turned again into link 2's axes (`R2^T v`) is link 2's origin, link 2's tip is
+//! where the payload's motion starts. `jacobians.rs` computes the same rates by
+//! second-order dual numbers; a unit test checks that the two agree.
 
 use nalgebra::Vector3;
 
