@@ -315,13 +315,14 @@ pub fn probe_one_into<S: OdeSystem + ?Sized>(
         };
         if let (true, Some((t1, w1))) = (done, first) {
             let predicted = len * (w - w1) / (t - t1);
-            let short = short_run(span, (t1, w1), (t, w), window.run_on_short);
             match end {
                 Mark::Steps(n) if t > t1 && 2.0 * (w - w1) <= window.grow_share * predicted => {
                     first = Some((t, w));
                     end = Mark::Steps(2 * n);
                 }
-                Mark::Steps(_) if t > t1 && short => {
+                Mark::Steps(_)
+                    if t > t1 && short_run(span, (t1, w1), (t, w), window.run_on_short) =>
+                {
                     rated = Some((t1, w1, t, w));
                     return ControlFlow::Continue(());
                 }
