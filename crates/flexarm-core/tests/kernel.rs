@@ -309,3 +309,78 @@ fn the_derivatives_compile_after_the_generic_jacobians_that_pay_for_them_with_th
         d.forward(&q, &qd, tau, ws, &mut qdd).unwrap();
     }
 }
+
+#[test]
+fn the_derivatives_compiled_again_thoroughly_give_the_same_bits_for_every_model() {
+    let mut rng = Rng(37);
+    for (name, m) in models() {
+        let d = &m.dynamics;
+        let n = m.dof();
+        let kernel = Arc::new(Kernel::new(d).unwrap());
+        kernel.compile_derivatives().unwrap();
+        let fast = kernel.info().derivatives.expect("compiled derivatives");
+        kernel.compile_derivatives_thoroughly().unwrap();
+        let info = kernel.info();
+        assert!(info.derivatives_thorough, "{name}");
+        let thorough = info.derivatives.expect("compiled derivatives");
+        assert_eq!(thorough.nodes, fast.nodes, "{name}: one tape");
+        let (mut wc, mut wg) = (d.workspace(), d.workspace());
+        d.attach_kernel(&mut wc, kernel).unwrap();
+        let (mut jc, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
+        for s in 0..8 {
+            let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
+            let tau = [5.0 * rng.next(), 3.0 * rng.next()];
+            let accel = if s % 4 == 3 {
+                [Some(rng.next()), None]
+            } else {
+                [None; 2]
+            };
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wc, &mut jc)
+                .unwrap();
+            d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg)
+                .unwrap();
+            assert_same(
+                &format!("{name} Jacobian {s}"),
+                jc.as_slice(),
+                jg.as_slice(),
+            );
+        }
+    }
+}
+
+#[test]
+fn the_derivatives_compile_again_thoroughly_after_the_jacobians_that_pay_for_it() {
+    use flexarm_core::model::kernel::JACOBIANS_BEFORE_RECOMPILE;
+    let m = fall_model().unwrap().0;
+    let d = &m.dynamics;
+    let n = m.dof();
+    let kernel = Arc::new(Kernel::new(d).unwrap());
+    kernel.compile_derivatives().unwrap();
+    // Two workspaces share the kernel and its count; a third is generic.
+    let (mut wa, mut wb, mut wg) = (d.workspace(), d.workspace(), d.workspace());
+    d.attach_kernel(&mut wa, kernel.clone()).unwrap();
+    d.attach_kernel(&mut wb, kernel.clone()).unwrap();
+    let mut rng = Rng(17);
+    let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
+    let tau = [5.0 * rng.next(), 3.0 * rng.next()];
+    let (mut ja, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
+    d.state_jacobian(&q, &qd, tau, &mut wg, &mut jg).unwrap();
+    for call in 1..=JACOBIANS_BEFORE_RECOMPILE + 3 {
+        let ws = if call % 2 == 0 { &mut wa } else { &mut wb };
+        d.state_jacobian(&q, &qd, tau, ws, &mut ja).unwrap();
+        let thorough = kernel.info().derivatives_thorough;
+        assert_eq!(
+            thorough,
+            call > JACOBIANS_BEFORE_RECOMPILE,
+            "after {call} Jacobians"
+        );
+        if call % 5000 == 0 || call + 3 >= JACOBIANS_BEFORE_RECOMPILE {
+            assert_same(&format!("Jacobian {call}"), ja.as_slice(), jg.as_slice());
+        }
+    }
+    // A workspace attached now starts with the thorough compile.
+    let mut wc = d.workspace();
+    d.attach_kernel(&mut wc, kernel).unwrap();
+    d.state_jacobian(&q, &qd, tau, &mut wc, &mut ja).unwrap();
+    assert_same("Jacobian of a new workspace", ja.as_slice(), jg.as_slice());
+}

@@ -91,11 +91,12 @@ fn err(e: impl fmt::Display) -> JitError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Allocation {
     /// Cranelift's backtracking allocator: the faster code, for a tape that is called often
-    /// (the terms: every right-hand side).
+    /// (the terms: every right-hand side; the derivatives once they have served many
+    /// Jacobians).
     Thorough,
     /// Cranelift's single-pass allocator: 2 to 4 x less compile time (measured on the model's
-    /// tapes, docs/integrators.md), more spills; for a large tape that is called rarely (the
-    /// derivatives: one call per Jacobian).
+    /// tapes, docs/integrators.md), more spills (the derivatives' code takes about 1.4 x the
+    /// time); for a large tape that is called rarely (the derivatives: one call per Jacobian).
     Fast,
 }
 

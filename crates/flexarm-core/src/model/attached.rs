@@ -13,6 +13,10 @@ pub(super) trait LazyDerivatives: fmt::Debug + Send + Sync {
     /// Counts one Jacobian taken by the dual-number passes, compiles the derivatives when
     /// they now pay, and returns them if they are compiled.
     fn after_generic_jacobian(&self) -> Option<Arc<Compiled>>;
+
+    /// Counts one Jacobian taken with the first compile of the derivatives, compiles them
+    /// again thoroughly when that now pays, and returns that compile if it is made.
+    fn after_compiled_jacobian(&self) -> Option<Arc<Compiled>>;
 }
 
 /// The compiled functions of a kernel attached to a workspace ([`Dynamics::attach_kernel`]),
@@ -22,6 +26,8 @@ pub(super) struct Attached {
     pub(super) terms: Arc<Compiled>,
     /// The kernel's derivatives, once compiled.
     pub(super) derivatives: Option<Arc<Compiled>>,
+    /// Whether `derivatives` is their thorough compile (`kernel.rs`).
+    pub(super) thorough: bool,
     /// The kernel itself, which counts the Jacobians taken without them and compiles them.
     pub(super) kernel: Arc<dyn LazyDerivatives>,
     pub(super) owner: usize,

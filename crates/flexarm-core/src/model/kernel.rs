@@ -35,6 +35,15 @@
 //! take the dual-number passes, and the next one traces and compiles the derivatives. An
 //! explicit run never compiles them; the switch is invisible in the results, since both
 //! routes give the same bits.
+//!
+//! **And compiled again, thoroughly, when that pays.** The derivatives are first compiled with
+//! Cranelift's single-pass register allocator ([`Allocation::Fast`]): about a quarter of the
+//! backtracking allocator's compile time, but code that spills more and runs about 1.4 x
+//! longer per Jacobian. After [`JACOBIANS_BEFORE_RECOMPILE`] Jacobians with that code (over
+//! every workspace), the next one compiles the tape again with the backtracking allocator,
+//! which then serves: the break-even of the extra compile time against the time it saves per
+//! Jacobian (docs/integrators.md, "The derivatives compiled again"). The two codes perform
+//! the same operations in the same order, so the bits are the same.
 
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -54,6 +63,12 @@ pub use super::kernel_tapes::{derivatives_tape, terms_tape};
 /// Jacobian, on the fall's and the thesis arm's models (docs/integrators.md).
 pub const JACOBIANS_BEFORE_COMPILE: usize = 500;
 
+/// Jacobians a kernel takes with its quickly compiled derivatives before it compiles them again
+/// with the backtracking register allocator (module doc): the break-even of the extra compile
+/// time against the time saved per Jacobian, on the fall's and the thesis arm's models
+/// (docs/integrators.md).
+pub const JACOBIANS_BEFORE_RECOMPILE: usize = 20_000;
+
 /// The compiled terms and (once they pay) derivatives of one model.
 pub struct Kernel {
     model: Dynamics,
@@ -61,6 +76,9 @@ pub struct Kernel {
     terms_info: TapeInfo,
     derivatives: OnceLock<Result<(Arc<Compiled>, TapeInfo), JitError>>,
     generic_jacobians: AtomicUsize,
+    /// The derivatives compiled again with the backtracking allocator (module doc).
+    thorough: OnceLock<Result<(Arc<Compiled>, TapeInfo), JitError>>,
+    fast_jacobians: AtomicUsize,
 }
 
 /// Size and costs of one compiled tape.
@@ -79,8 +97,11 @@ pub struct TapeInfo {
 pub struct KernelInfo {
     /// The terms tape.
     pub terms: TapeInfo,
-    /// The derivatives tape, once compiled.
+    /// The derivatives tape, once compiled: the code that serves (the thorough compile once
+    /// made, module doc).
     pub derivatives: Option<TapeInfo>,
+    /// Whether the derivatives that serve are the thorough compile.
+    pub derivatives_thorough: bool,
 }
 
 /// Why a kernel could not be made or attached.
@@ -141,6 +162,8 @@ impl Kernel {
             terms_info,
             derivatives: OnceLock::new(),
             generic_jacobians: AtomicUsize::new(0),
+            thorough: OnceLock::new(),
+            fast_jacobians: AtomicUsize::new(0),
         })
     }
 
@@ -158,12 +181,31 @@ impl Kernel {
             .map_err(|e| KernelError::Compile(e.clone()))
     }
 
-    /// The compiled derivatives and their sizes and costs, if compiled.
-    fn compiled_derivatives(&self) -> Option<&(Arc<Compiled>, TapeInfo)> {
-        self.derivatives.get()?.as_ref().ok()
+    /// Compiles the derivatives again with the backtracking register allocator now, if not
+    /// yet done (module doc); from then on they serve every workspace this kernel is attached
+    /// to. An error if the compilation failed, in which case the first compile keeps serving.
+    pub fn compile_derivatives_thoroughly(&self) -> Result<(), KernelError> {
+        let done = self.thorough.get_or_init(|| {
+            compile(|| derivatives_tape(&self.model), Allocation::Thorough)
+                .map(|(c, info)| (Arc::new(c), info))
+        });
+        done.as_ref()
+            .map(|_| ())
+            .map_err(|e| KernelError::Compile(e.clone()))
     }
 
-    /// The compiled derivatives, if compiled.
+    /// The thorough compile of the derivatives, if made.
+    fn thorough_derivatives(&self) -> Option<&(Arc<Compiled>, TapeInfo)> {
+        self.thorough.get()?.as_ref().ok()
+    }
+
+    /// The compiled derivatives that serve and their sizes and costs, if compiled.
+    fn compiled_derivatives(&self) -> Option<&(Arc<Compiled>, TapeInfo)> {
+        self.thorough_derivatives()
+            .or_else(|| self.derivatives.get()?.as_ref().ok())
+    }
+
+    /// The compiled derivatives that serve, if compiled.
     fn derivatives(&self) -> Option<Arc<Compiled>> {
         self.compiled_derivatives().map(|d| d.0.clone())
     }
@@ -173,6 +215,7 @@ impl Kernel {
         KernelInfo {
             terms: self.terms_info,
             derivatives: self.compiled_derivatives().map(|d| d.1),
+            derivatives_thorough: self.thorough_derivatives().is_some(),
         }
     }
 
@@ -215,6 +258,17 @@ impl LazyDerivatives for Kernel {
         }
         self.derivatives()
     }
+
+    /// The derivatives are compiled again on the Jacobian after the first
+    /// [`JACOBIANS_BEFORE_RECOMPILE`] with the first compile.
+    fn after_compiled_jacobian(&self) -> Option<Arc<Compiled>> {
+        let count = self.fast_jacobians.fetch_add(1, Ordering::Relaxed) + 1;
+        if count > JACOBIANS_BEFORE_RECOMPILE {
+            // A failed compilation leaves the first compile serving.
+            let _ = self.compile_derivatives_thoroughly();
+        }
+        self.thorough_derivatives().map(|d| d.0.clone())
+    }
 }
 
 impl Dynamics {
@@ -231,6 +285,7 @@ impl Dynamics {
         ws.kernel = Some(Attached {
             terms: kernel.terms.clone(),
             derivatives: kernel.derivatives(),
+            thorough: kernel.thorough_derivatives().is_some(),
             kernel,
             owner: self as *const Dynamics as usize,
         });
@@ -339,6 +394,11 @@ impl Dynamics {
             Some(a) if a.owner == owner => {
                 if a.derivatives.is_none() {
                     a.derivatives = a.kernel.after_generic_jacobian();
+                } else if !a.thorough {
+                    if let Some(t) = a.kernel.after_compiled_jacobian() {
+                        a.derivatives = Some(t);
+                        a.thorough = true;
+                    }
                 }
                 a.derivatives.clone()
             }
