@@ -80,6 +80,23 @@ fn assert_same(what: &str, a: &[f64], b: &[f64]) {
     }
 }
 
+/// A random state far from the trace point, torques, and on every fourth call `s` joint 1
+/// driven by an acceleration.
+fn random_state(
+    rng: &mut Rng,
+    n: usize,
+    s: usize,
+) -> (Vec<f64>, Vec<f64>, [f64; 2], [Option<f64>; 2]) {
+    let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
+    let tau = [5.0 * rng.next(), 3.0 * rng.next()];
+    let accel = if s % 4 == 3 {
+        [Some(rng.next()), None]
+    } else {
+        [None; 2]
+    };
+    (q, qd, tau, accel)
+}
+
 /// A workspace with the kernel of `d` attached, its derivatives compiled.
 fn compiled_workspace(d: &Dynamics) -> Workspace {
     let mut ws = d.workspace();
@@ -122,13 +139,7 @@ fn compiled_terms_forward_dynamics_and_jacobian_equal_the_generic_code() {
         let (mut jc, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
         let mut fused = 0;
         for s in 0..20 {
-            let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
-            let tau = [5.0 * rng.next(), 3.0 * rng.next()];
-            let accel = if s % 4 == 3 {
-                [Some(rng.next()), None]
-            } else {
-                [None; 2]
-            };
+            let (q, qd, tau, accel) = random_state(&mut rng, n, s);
             let tc = d
                 .forward_driven(&q, &qd, tau, accel, &mut wc, &mut ac)
                 .unwrap();
@@ -328,13 +339,7 @@ fn the_derivatives_compiled_again_thoroughly_give_the_same_bits_for_every_model(
         d.attach_kernel(&mut wc, kernel).unwrap();
         let (mut jc, mut jg) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, 2 * n));
         for s in 0..8 {
-            let (q, qd) = (rng.vec(n, 3.1, 0.05), rng.vec(n, 3.0, 2.0));
-            let tau = [5.0 * rng.next(), 3.0 * rng.next()];
-            let accel = if s % 4 == 3 {
-                [Some(rng.next()), None]
-            } else {
-                [None; 2]
-            };
+            let (q, qd, tau, accel) = random_state(&mut rng, n, s);
             d.state_jacobian_driven(&q, &qd, tau, accel, &mut wc, &mut jc)
                 .unwrap();
             d.state_jacobian_driven(&q, &qd, tau, accel, &mut wg, &mut jg)

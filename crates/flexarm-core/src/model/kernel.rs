@@ -172,21 +172,24 @@ impl Kernel {
     pub fn compile_derivatives(&self) -> Result<(), KernelError> {
         // The derivatives are called once per Jacobian: the fast allocation saves most of the
         // compile time.
-        let done = self.derivatives.get_or_init(|| {
-            compile(|| derivatives_tape(&self.model), Allocation::Fast)
-                .map(|(c, info)| (Arc::new(c), info))
-        });
-        done.as_ref()
-            .map(|_| ())
-            .map_err(|e| KernelError::Compile(e.clone()))
+        self.compile_derivatives_into(&self.derivatives, Allocation::Fast)
     }
 
     /// Compiles the derivatives again with the backtracking register allocator now, if not
     /// yet done (module doc); from then on they serve every workspace this kernel is attached
     /// to. An error if the compilation failed, in which case the first compile keeps serving.
     pub fn compile_derivatives_thoroughly(&self) -> Result<(), KernelError> {
-        let done = self.thorough.get_or_init(|| {
-            compile(|| derivatives_tape(&self.model), Allocation::Thorough)
+        self.compile_derivatives_into(&self.thorough, Allocation::Thorough)
+    }
+
+    /// Traces and compiles the derivatives with `allocation` into `cell`, if it is empty.
+    fn compile_derivatives_into(
+        &self,
+        cell: &OnceLock<Result<(Arc<Compiled>, TapeInfo), JitError>>,
+        allocation: Allocation,
+    ) -> Result<(), KernelError> {
+        let done = cell.get_or_init(|| {
+            compile(|| derivatives_tape(&self.model), allocation)
                 .map(|(c, info)| (Arc::new(c), info))
         });
         done.as_ref()
