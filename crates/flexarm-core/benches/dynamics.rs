@@ -1,13 +1,19 @@
-//! Forward dynamics and the state Jacobian for every model with 1 and 3 modes per field.
+//! Forward dynamics and the state Jacobian for every model with 1 and 3 modes per field: the
+//! generic code (`forward_dynamics`, `state_jacobian`, `state_jacobian_from_mass`), and the
+//! model's compiled kernel as the simulation attaches it (`forward_dynamics_compiled`,
+//! `state_jacobian_compiled`; the derivatives compiled thoroughly, as they serve after
+//! `model::kernel::JACOBIANS_BEFORE_RECOMPILE` Jacobians of a model).
 //!
 //! Run with `cargo bench -p flexarm-core --bench dynamics`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flexarm_core::model::arm::ArmModel;
 use flexarm_core::model::spec::{ModelKind, ModelSpec};
+use flexarm_core::model::{Kernel, Workspace};
 use flexarm_core::params::presets;
 use nalgebra::DMatrix;
 use std::hint::black_box;
+use std::sync::Arc;
 
 fn state(m: &ArmModel) -> (Vec<f64>, Vec<f64>) {
     let n = m.dof();
@@ -35,36 +41,55 @@ fn models() -> Vec<(String, ArmModel)> {
     v
 }
 
+/// A workspace of `m`, with its compiled kernel attached when `compiled`.
+fn workspace(m: &ArmModel, compiled: bool) -> Workspace {
+    let mut ws = m.dynamics.workspace();
+    if compiled {
+        let kernel = Kernel::new(&m.dynamics).unwrap();
+        kernel.compile_derivatives().unwrap();
+        kernel.compile_derivatives_thoroughly().unwrap();
+        m.dynamics.attach_kernel(&mut ws, Arc::new(kernel)).unwrap();
+    }
+    ws
+}
+
 fn bench(c: &mut Criterion) {
     let models = models();
-    let mut fwd = c.benchmark_group("forward_dynamics");
-    for (name, m) in &models {
-        let (q, qd) = state(m);
-        let mut ws = m.dynamics.workspace();
-        let mut qdd = vec![0.0; m.dof()];
-        fwd.bench_function(BenchmarkId::from_parameter(name), |b| {
-            b.iter(|| {
-                m.dynamics
-                    .forward(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut qdd)
-                    .unwrap()
-            })
-        });
+    for (group, compiled) in [
+        ("forward_dynamics", false),
+        ("forward_dynamics_compiled", true),
+    ] {
+        let mut fwd = c.benchmark_group(group);
+        for (name, m) in &models {
+            let (q, qd) = state(m);
+            let mut ws = workspace(m, compiled);
+            let mut qdd = vec![0.0; m.dof()];
+            fwd.bench_function(BenchmarkId::from_parameter(name), |b| {
+                b.iter(|| {
+                    m.dynamics
+                        .forward(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut qdd)
+                        .unwrap()
+                })
+            });
+        }
+        fwd.finish();
     }
-    fwd.finish();
-    let mut jac = c.benchmark_group("state_jacobian");
-    for (name, m) in &models {
-        let (q, qd) = state(m);
-        let mut ws = m.dynamics.workspace();
-        let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
-        jac.bench_function(BenchmarkId::from_parameter(name), |b| {
-            b.iter(|| {
-                m.dynamics
-                    .state_jacobian(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut j)
-                    .unwrap()
-            })
-        });
+    for (group, compiled) in [("state_jacobian", false), ("state_jacobian_compiled", true)] {
+        let mut jac = c.benchmark_group(group);
+        for (name, m) in &models {
+            let (q, qd) = state(m);
+            let mut ws = workspace(m, compiled);
+            let mut j = DMatrix::zeros(2 * m.dof(), 2 * m.dof());
+            jac.bench_function(BenchmarkId::from_parameter(name), |b| {
+                b.iter(|| {
+                    m.dynamics
+                        .state_jacobian(black_box(&q), black_box(&qd), [1.0, 0.5], &mut ws, &mut j)
+                        .unwrap()
+                })
+            });
+        }
+        jac.finish();
     }
-    jac.finish();
     let mut jac = c.benchmark_group("state_jacobian_from_mass");
     for (name, m) in &models {
         let (q, qd) = state(m);
