@@ -7,23 +7,12 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use flexarm_core::benchmark::fall::fall_model;
-use flexarm_core::model::arm::ArmModel;
-use flexarm_core::model::spec::{ModelKind, ModelSpec};
+use flexarm_core::benchmark::kernel_models::kernel_models;
 use flexarm_core::model::Kernel;
-use flexarm_core::params::presets;
 use nalgebra::DMatrix;
 
 fn main() {
-    let p = presets::thesis();
-    let mut v = vec![("fall".to_string(), fall_model().unwrap().0)];
-    for modes in [1, 3] {
-        let spec = ModelSpec::new(ModelKind::Tftfel).with_modes(modes);
-        v.push((
-            format!("TFTFEL {modes} mode(s) per field"),
-            ArmModel::new(&p, &spec, [0.26, 0.26]).unwrap(),
-        ));
-    }
+    let v = kernel_models().unwrap();
     for (name, m) in &v {
         let d = &m.dynamics;
         let n = m.dof();

@@ -4,4 +4,5 @@
 
 pub mod cases;
 pub mod fall;
+pub mod kernel_models;
 pub mod stiffness;
