@@ -215,9 +215,15 @@ pub(crate) fn short_run(
     factor: f64,
 ) -> bool {
     let len = span[1] - span[0];
-    let at_window = len * (w - w1) / (t - t1);
+    let at_window = window_prediction(len, (t1, w1), (t, w));
     let at_mean = len * w / (t - span[0]);
     at_window.min(at_mean) <= factor * w
+}
+
+/// The work (counted) of a run over `len` (s) at the rate of a window from `(t1, w1)` to
+/// `(t, w)` (time, counted work).
+fn window_prediction(len: f64, (t1, w1): (f64, f64), (t, w): (f64, f64)) -> f64 {
+    len * (w - w1) / (t - t1)
 }
 
 /// The leader's work (RHS evaluations) at time `t` (s) from its `(time, work)` profile:
@@ -314,7 +320,7 @@ pub fn probe_one_into<S: OdeSystem + ?Sized>(
             Mark::Time(to) => t >= to,
         };
         if let (true, Some((t1, w1))) = (done, first) {
-            let predicted = len * (w - w1) / (t - t1);
+            let predicted = window_prediction(len, (t1, w1), (t, w));
             match end {
                 Mark::Steps(n) if t > t1 && 2.0 * (w - w1) <= window.grow_share * predicted => {
                     first = Some((t, w));
