@@ -22,7 +22,7 @@
 use nalgebra::Vector3;
 
 use super::jacobians::PoseTangent;
-use super::kinematics::{Geometry, Pose, CHAIN, FRAME_DEPTH, LINK_FRAMES, MAX_OBJECTS};
+use super::kinematics::{Geometry, Pose, AXIS_FRAME, CHAIN, FRAME_DEPTH, LINK_FRAMES, MAX_OBJECTS};
 use super::scalar::{c, Real};
 
 impl Geometry {
@@ -75,12 +75,10 @@ impl Geometry {
     /// `s_k` is the local axis of rotation k in the frame it starts from, which is also the
     /// frame it ends in: whichever of the two [`Pose::frames`] holds.
     pub(crate) fn chain_axes<S: Real>(&self, pose: &Pose<S>) -> ([Vector3<S>; 6], [Vector3<S>; 6]) {
-        let stored = |depth: usize| FRAME_DEPTH.iter().position(|&d| d == depth);
         let axes = std::array::from_fn(|k| {
-            let f = stored(k + 1)
-                .or(stored(k))
-                .expect("every chain rotation starts or ends a stored frame");
-            pose.frames[f].column(CHAIN[k].column()).into_owned()
+            pose.frames[AXIS_FRAME[k]]
+                .column(CHAIN[k].column())
+                .into_owned()
         });
         let [p1, p2] = pose.tips;
         (axes, [Vector3::zeros(), p1, p1, p1, p2, p2])

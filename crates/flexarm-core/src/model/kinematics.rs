@@ -58,6 +58,39 @@ pub(crate) const CHAIN: [Axis; 6] = [Axis::X, Axis::X, Axis::Y, Axis::X, Axis::X
 /// Rt1 three, R2 four, R3 all six.
 pub(crate) const FRAME_DEPTH: [usize; 4] = [1, 3, 4, 6];
 
+/// For each of the [`CHAIN`]'s rotations, the frame of [`Pose::frames`] that holds its
+/// spatial axis: the one it ends, else the one it starts (its local axis is the same column
+/// in both). Derived from [`FRAME_DEPTH`] when compiling; a rotation that neither starts nor
+/// ends a stored frame fails the build.
+pub(crate) const AXIS_FRAME: [usize; 6] = axis_frames();
+
+const fn axis_frames() -> [usize; 6] {
+    let mut out = [0; 6];
+    let mut k = 0;
+    while k < 6 {
+        let (mut ends, mut starts) = (usize::MAX, usize::MAX);
+        let mut f = 0;
+        while f < FRAME_DEPTH.len() {
+            if FRAME_DEPTH[f] == k + 1 {
+                ends = f;
+            }
+            if FRAME_DEPTH[f] == k {
+                starts = f;
+            }
+            f += 1;
+        }
+        out[k] = if ends != usize::MAX {
+            ends
+        } else if starts != usize::MAX {
+            starts
+        } else {
+            panic!("every chain rotation starts or ends a stored frame")
+        };
+        k += 1;
+    }
+    out
+}
+
 impl Axis {
     /// The axis's column in a frame: 0 for x, 1 for y.
     pub(crate) fn column(self) -> usize {
